@@ -1,0 +1,275 @@
+"""The 4-DOF model of Hong et al. (2022), Eq. 3, written once for every backend.
+
+Frames and layout
+-----------------
+* Earth-fixed NED frame (x north, y east, z down) and body frame (x forward, y starboard, z down),
+  origin at the centre of mass, centre of buoyancy coincident (Section 2.2). Roll and pitch are zero.
+* State ``[x, y, z, psi, u, v, w, r]`` in (m, m, m, rad, m/s, m/s, m/s, rad/s): NED position, heading,
+  body-frame velocity over ground, yaw rate. See :data:`STATE_NAMES`.
+* Generalised force ``tau = [tau_X, tau_Z, tau_N]`` in (N, N, N m): surge force, heave force, yaw
+  moment. Sway is unactuated.
+
+Equations (Eq. 3, with the paper's misprints corrected: m22 = m - Y_vdot, m33 = m - Z_wdot,
+m44 = I_z - N_rdot), in terms of the velocity relative to the water ``nu_r = nu - nu_c``::
+
+    x' = u cos psi - v sin psi            (= u_r cos psi - v_r sin psi + V_N)
+    y' = u sin psi + v cos psi            (= u_r sin psi + v_r cos psi + V_E)
+    z' = w,  psi' = r
+    m11 u_r' =  m22 v_r r + X_u u_r + X_uu |u_r| u_r + tau_X
+    m22 v_r' = -m11 u_r r + Y_v v_r + Y_vv |v_r| v_r + d_Y
+    m33 w_r' = (W - B) + Z_w w_r + Z_ww |w_r| w_r + tau_Z
+    m44 r'   = (m11 - m22) u_r v_r + N_r r + N_rr |r| r + tau_N
+
+``d_Y`` (``sway_disturbance``, N) is the paper's sway-direction model uncertainty. The optional ocean
+current ``V = (V_N, V_E, V_D)`` is constant and irrotational in NED; in the body frame
+``nu_c = (V_N cos psi + V_E sin psi, -V_N sin psi + V_E cos psi, V_D)``, which turns with the vehicle:
+``u_c' = r v_c``, ``v_c' = -r u_c``. Hence ``u' = u_r' + r v_c`` and ``v' = v_r' - r u_c`` (Fossen
+2011, Sec. 10.3; for a constant irrotational current the rigid-body Coriolis terms depend on ``nu_r``
+only). With ``current=None`` the equations are exactly Eq. 3.
+
+Backends
+--------
+One function body (:func:`_equations_of_motion`) is evaluated on component tuples; the
+dispatcher picks the elementary operations from the input types:
+
+* ``tuple``/``list`` of floats, or a 1-D ``numpy`` array of shape (8,): plain ``math`` on Python
+  floats (no per-call numpy overhead); returns the same container kind;
+* 2-D ``numpy`` array of shape (N, 8): vectorised over N; ``tau`` may be (N, 3) or (3,), the
+  disturbance a scalar or (N,), the current (3,) or (N, 3), and coefficients scalars or
+  :class:`coefficients.CoefficientBatch` arrays of shape (N,);
+* CasADi ``SX``/``MX``/``DM`` (any input): symbolic, for the NMPC; returns an (8, 1) column.
+
+``smooth_abs=eps`` replaces ``|a|`` by ``sqrt(a^2 + eps^2)`` (differentiable everywhere, error at most
+``eps``); it is meant for the symbolic path (MPC) and is off by default so simulation is exact.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from coefficients.schema import effective_inertias
+
+STATE_NAMES: tuple[str, ...] = ("x", "y", "z", "psi", "u", "v", "w", "r")
+STATE_UNITS: tuple[str, ...] = ("m", "m", "m", "rad", "m/s", "m/s", "m/s", "rad/s")
+TAU_NAMES: tuple[str, ...] = ("tau_X", "tau_Z", "tau_N")
+TAU_UNITS: tuple[str, ...] = ("N", "N", "N m")
+STATE_DIM = 8
+TAU_DIM = 3
+IX, IY, IZ, IPSI, IU, IV, IW, IR = range(STATE_DIM)
+
+
+class _FloatOps:
+    """Elementary operations on Python floats."""
+
+    cos = staticmethod(math.cos)
+    sin = staticmethod(math.sin)
+    sqrt = staticmethod(math.sqrt)
+    abs = staticmethod(abs)
+
+
+class _NumpyOps:
+    """Elementary operations on numpy arrays (batched path)."""
+
+    cos = staticmethod(np.cos)
+    sin = staticmethod(np.sin)
+    sqrt = staticmethod(np.sqrt)
+    abs = staticmethod(np.abs)
+
+
+class _CasadiOps:
+    """Elementary operations on CasADi symbols (imported lazily: only the MPC needs them)."""
+
+    def __init__(self) -> None:
+        import casadi
+
+        self.cos = casadi.cos
+        self.sin = casadi.sin
+        self.sqrt = casadi.sqrt
+        self.abs = casadi.fabs
+
+
+_FLOAT = _FloatOps()
+_NUMPY = _NumpyOps()
+_CASADI: _CasadiOps | None = None
+
+
+def _casadi_ops() -> _CasadiOps:
+    global _CASADI
+    if _CASADI is None:
+        _CASADI = _CasadiOps()
+    return _CASADI
+
+
+def _is_casadi(value: Any) -> bool:
+    return type(value).__module__.startswith("casadi")
+
+
+def _abs_function(ops: Any, smooth_abs: float | None) -> Callable[[Any], Any]:
+    if smooth_abs is None:
+        return ops.abs
+    if not smooth_abs > 0.0:
+        raise ValueError(f"smooth_abs must be a positive epsilon or None, got {smooth_abs!r}")
+    eps2 = float(smooth_abs) ** 2
+    sqrt = ops.sqrt
+    return lambda a: sqrt(a * a + eps2)
+
+
+def _equations_of_motion(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, d: Any,
+                         current: Sequence[Any] | None, absf: Callable[[Any], Any]) -> tuple[Any, ...]:
+    """Eq. 3 on component sequences; the single place the physics is written."""
+    _, _, _, psi, u, v, w, r = s
+    tau_x, tau_z, tau_n = t
+    m11, m22, m33, m44 = effective_inertias(c)
+    cpsi = ops.cos(psi)
+    spsi = ops.sin(psi)
+    if current is None:
+        u_r, v_r, w_r = u, v, w
+        u_c = v_c = 0.0
+    else:
+        v_n, v_e, v_d = current
+        u_c = v_n * cpsi + v_e * spsi
+        v_c = -v_n * spsi + v_e * cpsi
+        u_r, v_r, w_r = u - u_c, v - v_c, w - v_d
+    du_r = (m22 * v_r * r + c.X_u * u_r + c.X_uu * absf(u_r) * u_r + tau_x) / m11
+    dv_r = (-m11 * u_r * r + c.Y_v * v_r + c.Y_vv * absf(v_r) * v_r + d) / m22
+    dw_r = ((c.weight - c.buoyancy) + c.Z_w * w_r + c.Z_ww * absf(w_r) * w_r + tau_z) / m33
+    dr = ((m11 - m22) * u_r * v_r + c.N_r * r + c.N_rr * absf(r) * r + tau_n) / m44
+    return (
+        u * cpsi - v * spsi,
+        u * spsi + v * cpsi,
+        w,
+        r,
+        du_r + r * v_c,
+        dv_r - r * u_c,
+        dw_r,
+        dr,
+    )
+
+
+def _rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, dt: float, d: Any,
+                    current: Sequence[Any] | None, absf: Callable[[Any], Any], substeps: int) -> tuple[Any, ...]:
+    """Classic fixed-step RK4 on component tuples, ``substeps`` steps of ``dt / substeps``."""
+    h = dt / substeps
+    half = 0.5 * h
+    sixth = h / 6.0
+    f = _equations_of_motion
+    for _ in range(substeps):
+        k1 = f(ops, s, t, c, d, current, absf)
+        k2 = f(ops, [a + half * b for a, b in zip(s, k1)], t, c, d, current, absf)
+        k3 = f(ops, [a + half * b for a, b in zip(s, k2)], t, c, d, current, absf)
+        k4 = f(ops, [a + h * b for a, b in zip(s, k3)], t, c, d, current, absf)
+        s = tuple(a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
+    return tuple(s)
+
+
+def _check_length(name: str, values: Sequence[Any], n: int) -> None:
+    if len(values) != n:
+        raise ValueError(f"{name}: expected {n} components, got {len(values)}")
+
+
+def _dispatch(state: Any, tau: Any, d: Any, current: Any) -> tuple[Any, list[Any], list[Any], Any, Any, Callable]:
+    """Pick the backend and split inputs into components. Returns (ops, s, t, d, current, pack)."""
+    if any(_is_casadi(x) for x in (state, tau, d, current)):
+        import casadi
+
+        ops = _casadi_ops()
+        s = [state[i] for i in range(STATE_DIM)]
+        t = [tau[i] for i in range(TAU_DIM)]
+        cur = None if current is None else [current[i] for i in range(3)]
+        return ops, s, t, d, cur, lambda comps: casadi.vertcat(*comps)
+    if isinstance(state, np.ndarray) and state.ndim == 2:
+        if state.shape[1] != STATE_DIM:
+            raise ValueError(f"state: expected shape (N, {STATE_DIM}), got {state.shape}")
+        tau_arr = np.asarray(tau, dtype=float)
+        if tau_arr.shape[-1] != TAU_DIM:
+            raise ValueError(f"tau: expected shape (N, {TAU_DIM}) or ({TAU_DIM},), got {tau_arr.shape}")
+        s = [state[:, i] for i in range(STATE_DIM)]
+        t = [tau_arr[..., i] for i in range(TAU_DIM)]
+        cur = None if current is None else [np.asarray(current, dtype=float)[..., i] for i in range(3)]
+        d_arr = np.asarray(d, dtype=float)
+        return _NUMPY, s, t, d_arr, cur, lambda comps: np.stack(np.broadcast_arrays(*comps), axis=-1)
+    if isinstance(state, np.ndarray):
+        if state.shape != (STATE_DIM,):
+            raise ValueError(f"state: expected shape ({STATE_DIM},) or (N, {STATE_DIM}), got {state.shape}")
+        s = state.tolist()
+        pack: Callable = lambda comps: np.array(comps, dtype=float)  # noqa: E731
+    else:
+        s = list(state)
+        _check_length("state", s, STATE_DIM)
+        pack = tuple
+    t = tau.tolist() if isinstance(tau, np.ndarray) else list(tau)
+    _check_length("tau", t, TAU_DIM)
+    cur = None
+    if current is not None:
+        cur = current.tolist() if isinstance(current, np.ndarray) else list(current)
+        _check_length("current", cur, 3)
+    return _FLOAT, s, t, float(d), cur, pack
+
+
+def state_derivative(state: Any, tau: Any, coeffs: Any, sway_disturbance: Any = 0.0, current: Any = None,
+                     *, smooth_abs: float | None = None) -> Any:
+    """Time derivative of the state under Eq. 3.
+
+    Args:
+        state: ``[x, y, z, psi, u, v, w, r]`` as a tuple/list, an (8,) or (N, 8) array, or CasADi.
+        tau: ``[tau_X, tau_Z, tau_N]`` (N, N, N m), shape matching the state's backend.
+        coeffs: A :class:`coefficients.CoefficientSet`, a :class:`coefficients.CoefficientBatch`
+            (batched path) or any object with the same attribute names (e.g. CasADi symbols).
+        sway_disturbance: Sway force ``d_Y`` (N), scalar or (N,).
+        current: Ocean current ``(V_N, V_E, V_D)`` in m/s (NED), or None for still water.
+        smooth_abs: If set, ``|a|`` becomes ``sqrt(a^2 + smooth_abs^2)`` (for gradient-based solvers).
+
+    Returns:
+        The derivative, in the container kind of ``state`` (tuple, array, or CasADi column).
+    """
+    ops, s, t, d, cur, pack = _dispatch(state, tau, sway_disturbance, current)
+    return pack(_equations_of_motion(ops, s, t, coeffs, d, cur, _abs_function(ops, smooth_abs)))
+
+
+def rk4_step(state: Any, tau: Any, coeffs: Any, dt: float, sway_disturbance: Any = 0.0, current: Any = None,
+             *, smooth_abs: float | None = None, substeps: int = 1) -> Any:
+    """Advance the state by ``dt`` seconds with fixed-step RK4 (inputs held constant over the step).
+
+    Same arguments as :func:`state_derivative`, plus the step ``dt`` (s) and ``substeps`` (the step is
+    split into that many RK4 steps of ``dt / substeps``). Pure: the input state is never modified.
+    """
+    if substeps < 1:
+        raise ValueError(f"substeps must be >= 1, got {substeps}")
+    ops, s, t, d, cur, pack = _dispatch(state, tau, sway_disturbance, current)
+    return pack(_rk4_components(ops, s, t, coeffs, float(dt) if not _is_casadi(dt) else dt, d, cur,
+                                _abs_function(ops, smooth_abs), substeps))
+
+
+def kinetic_energy(state: Any, coeffs: Any) -> Any:
+    """Kinetic energy ``0.5 nu^T M nu`` (J) of the motion relative to still water, M = diag(m11..m44)."""
+    m11, m22, m33, m44 = effective_inertias(coeffs)
+    arr = np.asarray(state, dtype=float)
+    u, v, w, r = (arr[..., i] for i in (IU, IV, IW, IR))
+    return 0.5 * (m11 * u * u + m22 * v * v + m33 * w * w + m44 * r * r)
+
+
+def steady_speed(linear: float, quadratic: float, force: float) -> float:
+    """Steady speed U >= 0 solving ``linear U + quadratic U|U| + force = 0`` for ``force >= 0``.
+
+    With damping derivatives ``linear, quadratic <= 0`` (e.g. ``X_u, X_uu``) this is the terminal
+    speed under a constant thrust ``force`` along that axis.
+    """
+    a, b = -quadratic, -linear
+    if force < 0:
+        raise ValueError("steady_speed expects a non-negative force; use symmetry for negative thrust")
+    if a == 0.0:
+        if b == 0.0:
+            raise ValueError("no damping: the speed grows without bound")
+        return force / b
+    return (-b + math.sqrt(b * b + 4.0 * a * force)) / (2.0 * a)
+
+
+def terminal_heave_speed(coeffs: Any, tau_z: float = 0.0) -> float:
+    """Steady heave velocity w (m/s, positive down) under ``tau_Z`` and net weight ``W - B``."""
+    net = coeffs.weight - coeffs.buoyancy + tau_z
+    speed = steady_speed(coeffs.Z_w, coeffs.Z_ww, abs(net))
+    return math.copysign(speed, net)

@@ -1,0 +1,219 @@
+"""Thruster layout, allocation, saturation and first-order lag.
+
+The vehicle of Hong et al. (2022) has four thrusters driving surge, heave and yaw (Section 2.1). A
+thruster ``i`` at body position ``p_i = (x_i, y_i, z_i)`` (m) pushing along the unit vector
+``d_i = (dx_i, dy_i, dz_i)`` with force ``f_i`` (N) contributes
+
+    tau_X = dx_i f_i,   tau_Z = dz_i f_i,   tau_N = (x_i dy_i - y_i dx_i) f_i,
+
+so ``tau = B f`` with the 3 x n allocation matrix ``B``. Sway is unactuated, so a thruster may not
+have a lateral component (``dy_i = 0``); roll and pitch moments are outside the 4-DOF model.
+
+Default limits (derivation)
+---------------------------
+Table 1 gives a speed range of 0-2 knots. At the top speed U = 2 kn = 1.0289 m/s the surge equation of
+Eq. 3 at steady state needs ``tau_X = -(X_u U + X_uu U|U|) = 20.40 * 1.0289 + 18.20 * 1.0289^2
+= 40.26 N`` with the ``hong2022`` set, i.e. 20.1 N for each of the two horizontal thrusters. The
+default is a round 20 N per thruster in both directions, which gives a top speed of
+``steady_speed(-20.40, -18.20, 40.0) = 1.0245 m/s = 1.99 kn``. The vertical thrusters get the same
+20 N, so the heave authority (40 N) is far above the 3 N net buoyancy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+#: Per-thruster force limit of the default layout (N); see the module docstring for the derivation.
+DEFAULT_MAX_FORCE = 20.0
+#: Default first-order time constant of the thrust response (s); small electric thrusters are 0.1-0.2 s.
+DEFAULT_TIME_CONSTANT = 0.15
+
+
+@dataclass(frozen=True)
+class Thruster:
+    """One fixed thruster.
+
+    Attributes:
+        name: Label, e.g. ``"port"``.
+        position: Body-frame position (x, y, z) in m.
+        direction: Unit thrust direction in the body frame; normalised on construction.
+        max_force: Largest forward thrust (N), > 0.
+        min_force: Largest reverse thrust as a negative number (N), < 0.
+        time_constant: First-order lag time constant (s), >= 0 (0: instantaneous).
+    """
+
+    name: str
+    position: tuple[float, float, float]
+    direction: tuple[float, float, float]
+    max_force: float = DEFAULT_MAX_FORCE
+    min_force: float = -DEFAULT_MAX_FORCE
+    time_constant: float = DEFAULT_TIME_CONSTANT
+
+    def __post_init__(self) -> None:
+        pos = tuple(float(v) for v in self.position)
+        dirn = tuple(float(v) for v in self.direction)
+        if len(pos) != 3 or not all(math.isfinite(v) for v in pos):
+            raise ValueError(f"thruster {self.name!r}: position must be 3 finite numbers, got {self.position!r}")
+        norm = math.sqrt(sum(v * v for v in dirn)) if len(dirn) == 3 else 0.0
+        if not (norm > 0.0 and math.isfinite(norm)):
+            raise ValueError(
+                f"thruster {self.name!r}: direction must be a non-zero 3-vector, got {self.direction!r}"
+            )
+        dirn = tuple(v / norm for v in dirn)
+        if abs(dirn[1]) > 1e-12:
+            raise ValueError(
+                f"thruster {self.name!r}: direction has a sway component {dirn[1]:.3g}; "
+                "sway is unactuated in this model"
+            )
+        if not self.max_force > 0.0:
+            raise ValueError(f"thruster {self.name!r}: max_force must be > 0, got {self.max_force!r}")
+        if not self.min_force < 0.0:
+            raise ValueError(f"thruster {self.name!r}: min_force must be < 0 (reverse thrust), got {self.min_force!r}")
+        if not self.time_constant >= 0.0:
+            raise ValueError(f"thruster {self.name!r}: time_constant must be >= 0, got {self.time_constant!r}")
+        object.__setattr__(self, "position", pos)
+        object.__setattr__(self, "direction", dirn)
+
+
+@dataclass(frozen=True)
+class ThrusterLayout:
+    """A set of thrusters and the maps between thruster forces ``f`` and ``tau = [tau_X, tau_Z, tau_N]``."""
+
+    thrusters: tuple[Thruster, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "thrusters", tuple(self.thrusters))
+        if not self.thrusters:
+            raise ValueError("a thruster layout needs at least one thruster")
+        rank = np.linalg.matrix_rank(self.allocation_matrix)
+        if rank < 3:
+            raise ValueError(f"thruster layout has rank {rank}: it cannot actuate surge, heave and yaw independently")
+
+    @classmethod
+    def default(cls, lateral_offset: float = 0.16, max_force: float = DEFAULT_MAX_FORCE,
+                time_constant: float = DEFAULT_TIME_CONSTANT) -> ThrusterLayout:
+        """Two horizontal thrusters at +/- ``lateral_offset`` (surge, yaw) and two vertical ones (heave)."""
+        kw = {"max_force": max_force, "min_force": -max_force, "time_constant": time_constant}
+        return cls((
+            Thruster("port", (-0.25, -lateral_offset, 0.0), (1.0, 0.0, 0.0), **kw),
+            Thruster("starboard", (-0.25, lateral_offset, 0.0), (1.0, 0.0, 0.0), **kw),
+            Thruster("vertical_port", (0.0, -lateral_offset, 0.0), (0.0, 0.0, 1.0), **kw),
+            Thruster("vertical_starboard", (0.0, lateral_offset, 0.0), (0.0, 0.0, 1.0), **kw),
+        ))
+
+    @property
+    def count(self) -> int:
+        """Number of thrusters."""
+        return len(self.thrusters)
+
+    @cached_property
+    def allocation_matrix(self) -> np.ndarray:
+        """``B`` (3 x n): ``tau = B f``. Rows tau_X, tau_Z, tau_N."""
+        cols = []
+        for t in self.thrusters:
+            (x, y, _), (dx, dy, dz) = t.position, t.direction
+            cols.append((dx, dz, x * dy - y * dx))
+        matrix = np.array(cols, dtype=float).T
+        matrix.setflags(write=False)
+        return matrix
+
+    @cached_property
+    def pseudo_inverse(self) -> np.ndarray:
+        """Moore-Penrose pseudo-inverse ``B^+`` (n x 3): the minimum-norm ``f`` with ``B f = tau``."""
+        pinv = np.linalg.pinv(self.allocation_matrix)
+        pinv.setflags(write=False)
+        return pinv
+
+    @cached_property
+    def max_forces(self) -> np.ndarray:
+        """Upper force limits (n,), N."""
+        arr = np.array([t.max_force for t in self.thrusters])
+        arr.setflags(write=False)
+        return arr
+
+    @cached_property
+    def min_forces(self) -> np.ndarray:
+        """Lower force limits (n,), negative, N."""
+        arr = np.array([t.min_force for t in self.thrusters])
+        arr.setflags(write=False)
+        return arr
+
+    @cached_property
+    def time_constants(self) -> np.ndarray:
+        """Lag time constants (n,), s."""
+        arr = np.array([t.time_constant for t in self.thrusters])
+        arr.setflags(write=False)
+        return arr
+
+    @cached_property
+    def wrench_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Largest ``(positive, negative)`` magnitude of each tau component reachable alone (others zero).
+
+        Solved as small linear programs over the thruster force box, so any layout is handled.
+        """
+        from scipy.optimize import linprog
+
+        B = self.allocation_matrix
+        bounds = list(zip(self.min_forces, self.max_forces, strict=True))
+        pos, neg = np.zeros(3), np.zeros(3)
+        for j in range(3):
+            others = [k for k in range(3) if k != j]
+            for sign, out in ((1.0, pos), (-1.0, neg)):
+                res = linprog(-sign * B[j], A_eq=B[others], b_eq=np.zeros(2), bounds=bounds, method="highs")
+                if not res.success:
+                    raise ValueError(f"cannot compute the {['tau_X', 'tau_Z', 'tau_N'][j]} limit: {res.message}")
+                out[j] = sign * float(B[j] @ res.x)
+        pos.setflags(write=False)
+        neg.setflags(write=False)
+        return pos, neg
+
+    def forces_from_commands(self, commands: np.ndarray) -> np.ndarray:
+        """Map normalised commands in [-1, 1] (shape (..., n)) to forces, using each side's limit."""
+        c = np.clip(commands, -1.0, 1.0)
+        return np.where(c >= 0.0, c * self.max_forces, -c * self.min_forces)
+
+    def saturate(self, forces: np.ndarray) -> np.ndarray:
+        """Clip forces (..., n) to the per-thruster limits."""
+        return np.clip(forces, self.min_forces, self.max_forces)
+
+    def allocate(self, tau: np.ndarray) -> np.ndarray:
+        """Thruster forces (..., n) for a desired ``tau`` (..., 3): ``B^+ tau``, then saturated."""
+        return self.saturate(np.asarray(tau, dtype=float) @ self.pseudo_inverse.T)
+
+    def wrench(self, forces: np.ndarray) -> np.ndarray:
+        """Generalised force (..., 3) produced by thruster forces (..., n)."""
+        return np.asarray(forces, dtype=float) @ self.allocation_matrix.T
+
+    def lag(self, forces: np.ndarray, commanded: np.ndarray, dt: float) -> np.ndarray:
+        """Forces after ``dt`` s of first-order response towards ``commanded`` (exact discretisation).
+
+        ``f(t + dt) = f_cmd + (f(t) - f_cmd) exp(-dt / T)``; a zero time constant gives ``f_cmd``.
+        """
+        with np.errstate(divide="ignore"):
+            decay = np.where(self.time_constants > 0.0, np.exp(-dt / np.maximum(self.time_constants, 1e-300)), 0.0)
+        return commanded + (forces - commanded) * decay
+
+    def saturated(self, forces: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+        """Boolean mask (..., n) of thrusters at a limit."""
+        return (forces >= self.max_forces - tol) | (forces <= self.min_forces + tol)
+
+    def polytope(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(B, f_min, f_max)`` for constraints of the form ``tau = B f, f_min <= f <= f_max``."""
+        return self.allocation_matrix, self.min_forces, self.max_forces
+
+
+def layout_from_config(spec: Sequence[dict] | ThrusterLayout | None) -> ThrusterLayout:
+    """A layout from ``None`` (the default), a layout, or a list of :class:`Thruster` keyword dicts."""
+    if spec is None:
+        return ThrusterLayout.default()
+    if isinstance(spec, ThrusterLayout):
+        return spec
+    try:
+        return ThrusterLayout(tuple(Thruster(**dict(item)) for item in spec))
+    except TypeError as exc:
+        raise ValueError(f"invalid thruster specification: {exc}") from None

@@ -1,0 +1,162 @@
+"""Reading and writing coefficient sets as TOML.
+
+Schema (every section and key is required unless marked optional; unknown keys are rejected)::
+
+    name = "hong2022"                 # identifier
+    source = "Hong et al. 2022 ..."   # provenance: citation, table numbers
+    [vehicle]                         # mass (kg), I_z (kg m^2), weight and buoyancy (N),
+    mass = 16.5                       # length, width, height (m)
+    ...
+    [fluid]
+    density = 998.2                   # kg/m^3
+    [added_mass]                      # X_udot, Y_vdot, Z_wdot (kg), N_rdot (kg m^2)
+    [linear_damping]                  # X_u, Y_v, Z_w (N s/m), N_r (N m s/rad)
+    [quadratic_damping]               # X_uu, Y_vv, Z_ww (N s^2/m^2), N_rr (N m s^2/rad^2)
+    [notes]                           # optional: field = "how it was obtained"
+    [uncertainty]                     # optional: either names + covariance, or std = {field = value}
+    names = ["X_u", "X_uu"]
+    covariance = [[0.1, 0.0], [0.0, 0.2]]
+
+Numbers are written with ``repr`` so that a round trip reproduces every float bit for bit.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from coefficients.schema import SECTIONS, UNITS, CoefficientError, CoefficientSet, Uncertainty
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised only on Python 3.10
+    import tomli as tomllib
+
+_TOP_LEVEL_REQUIRED = ("name", "source", *SECTIONS)
+_TOP_LEVEL_OPTIONAL = ("notes", "uncertainty")
+
+
+def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Parse a TOML file, turning syntax errors into a :class:`CoefficientError` naming the file."""
+    path = Path(path)
+    try:
+        with path.open("rb") as handle:
+            return tomllib.load(handle)
+    except FileNotFoundError:
+        raise CoefficientError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise CoefficientError(f"{path}: malformed TOML: {exc}") from None
+
+
+def from_mapping(data: Mapping[str, Any], origin: str = "<mapping>") -> CoefficientSet:
+    """Build a validated :class:`CoefficientSet` from parsed TOML, naming ``origin`` in errors."""
+    unknown = sorted(set(data) - set(_TOP_LEVEL_REQUIRED) - set(_TOP_LEVEL_OPTIONAL))
+    if unknown:
+        raise CoefficientError(f"{origin}: unknown top-level key(s) {unknown}; expected {list(_TOP_LEVEL_REQUIRED)}")
+    missing = [k for k in _TOP_LEVEL_REQUIRED if k not in data]
+    if missing:
+        raise CoefficientError(f"{origin}: missing top-level key(s) {missing}")
+    values: dict[str, Any] = {"name": data["name"], "source": data["source"]}
+    for section, spec in SECTIONS.items():
+        table = data[section]
+        if not isinstance(table, Mapping):
+            raise CoefficientError(f"{origin}: [{section}] must be a table, got {type(table).__name__}")
+        expected = [n for n, _, _ in spec]
+        extra = sorted(set(table) - set(expected))
+        if extra:
+            raise CoefficientError(f"{origin}: [{section}] has unknown key(s) {extra}; expected {expected}")
+        absent = [n for n in expected if n not in table]
+        if absent:
+            raise CoefficientError(f"{origin}: [{section}] is missing key(s) {absent}")
+        for n in expected:
+            value = table[n]
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise CoefficientError(f"{origin}: [{section}] {n} must be a number ({UNITS[n]}), got {value!r}")
+            values[n] = float(value)
+    notes = data.get("notes", {})
+    if not isinstance(notes, Mapping):
+        raise CoefficientError(f"{origin}: [notes] must be a table")
+    values["notes"] = dict(notes)
+    if "uncertainty" in data:
+        values["uncertainty"] = _parse_uncertainty(data["uncertainty"], origin)
+    try:
+        return CoefficientSet(**values)
+    except CoefficientError as exc:
+        raise CoefficientError(f"{origin}: {exc}") from None
+
+
+def _parse_uncertainty(table: Any, origin: str) -> Uncertainty:
+    if not isinstance(table, Mapping):
+        raise CoefficientError(f"{origin}: [uncertainty] must be a table")
+    keys = set(table)
+    try:
+        if keys == {"std"}:
+            std = table["std"]
+            if not isinstance(std, Mapping):
+                raise CoefficientError("std must be a table of field = standard error")
+            return Uncertainty.from_std({k: float(v) for k, v in std.items()})
+        if keys == {"names", "covariance"}:
+            return Uncertainty(tuple(table["names"]), tuple(tuple(row) for row in table["covariance"]))
+    except CoefficientError as exc:
+        raise CoefficientError(f"{origin}: [uncertainty] {exc}") from None
+    except (TypeError, ValueError) as exc:
+        raise CoefficientError(f"{origin}: [uncertainty] {exc}") from None
+    raise CoefficientError(
+        f"{origin}: [uncertainty] must hold either 'std' or both 'names' and 'covariance', got keys {sorted(keys)}"
+    )
+
+
+def load_file(path: str | os.PathLike[str]) -> CoefficientSet:
+    """Read and validate a coefficient-set TOML file."""
+    return from_mapping(read_toml(path), origin=str(path))
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise CoefficientError(f"cannot write non-finite value {value!r} to TOML")
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)  # JSON string escapes are valid TOML basic strings
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+    raise TypeError(f"cannot format {value!r} as TOML")
+
+
+def _key(name: str) -> str:
+    return name if name.replace("_", "").isalnum() else json.dumps(name)
+
+
+def to_toml_text(coeffs: CoefficientSet) -> str:
+    """The TOML text of a set (see the module docstring for the schema)."""
+    lines = [
+        "# Coefficient set for the 4-DOF model of Hong et al. (2022), Eq. 3. SI units; SNAME names.",
+        f"name = {_fmt(coeffs.name)}",
+        f"source = {_fmt(coeffs.source)}",
+    ]
+    for section, spec in SECTIONS.items():
+        lines += ["", f"[{section}]"]
+        lines += [f"{n} = {_fmt(getattr(coeffs, n))}  # {u}" for n, u, _ in spec]
+    if coeffs.notes:
+        lines += ["", "[notes]"]
+        lines += [f"{_key(k)} = {_fmt(v)}" for k, v in coeffs.notes.items()]
+    if coeffs.uncertainty is not None:
+        unc = coeffs.uncertainty
+        lines += ["", "[uncertainty]", "# standard errors: " + ", ".join(f"{k} = {v:.4g}" for k, v in unc.std.items())]
+        lines.append(f"names = {_fmt(list(unc.names))}")
+        lines.append("covariance = [")
+        lines += [f"  {_fmt(list(row))}," for row in unc.covariance]
+        lines.append("]")
+    return "\n".join(lines) + "\n"
+
+
+def dump_toml(coeffs: CoefficientSet, path: str | os.PathLike[str]) -> None:
+    """Write ``coeffs`` to ``path`` (parent folders are created)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(to_toml_text(coeffs), encoding="utf-8")
