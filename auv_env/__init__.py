@@ -1,9 +1,52 @@
 """Gymnasium environments for the underactuated AUV of Hong et al. (2022).
 
-The physics lives in :mod:`auv_env.dynamics` (Eq. 3, written once for floats, numpy and CasADi);
-thrusters in :mod:`auv_env.thrusters`.
+Importing the package registers the environments::
+
+    import gymnasium as gym
+    import auv_env  # noqa: F401
+
+    env = gym.make("auv_env/Waypoint-v0", coefficients="hong2022", perturbation=0.2)
+    venv = gym.make_vec("auv_env/Waypoint-v0", num_envs=1024, vectorization_mode="vector_entry_point")
+
+The physics lives in :mod:`auv_env.dynamics` (Eq. 3, written once for floats, numpy and CasADi),
+thrusters in :mod:`auv_env.thrusters`, disturbances in :mod:`auv_env.disturbances`, tasks in
+:mod:`auv_env.tasks`, the composition in :mod:`auv_env.core`.
 """
+
+from gymnasium.envs.registration import register, registry
 
 from auv_env.dynamics import STATE_NAMES, TAU_NAMES, rk4_step, state_derivative
 
-__all__ = ["STATE_NAMES", "TAU_NAMES", "rk4_step", "state_derivative"]
+#: Registered ids -> (single-env class, vector-env class, max_episode_steps).
+ENV_IDS = {
+    "auv_env/Waypoint-v0": ("WaypointEnv", "WaypointVectorEnv", 300),
+    "auv_env/PathFollowing-v0": ("PathFollowingEnv", "PathFollowingVectorEnv", 500),
+    "auv_env/DepthHeading-v0": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
+    "auv_env/StationKeeping-v0": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
+}
+
+for _id, (_single, _vector, _steps) in ENV_IDS.items():
+    if _id not in registry:
+        register(
+            id=_id,
+            entry_point=f"auv_env.env:{_single}",
+            vector_entry_point=f"auv_env.vector:{_vector}",
+            max_episode_steps=_steps,
+        )
+
+
+
+def make(env_id: str, max_episode_steps: int | None = None, **kwargs):
+    """``gymnasium.make`` that keeps Gymnasium's ``TimeLimit`` and the environment's own limit equal.
+
+    The environment reports ``info["episode_metrics"]`` when it truncates at its own limit; this helper passes
+    ``max_episode_steps`` to both, so a custom limit still delivers the metrics with the truncation.
+    """
+    import gymnasium
+
+    if max_episode_steps is None:
+        return gymnasium.make(env_id, **kwargs)
+    return gymnasium.make(env_id, max_episode_steps=max_episode_steps, time_limit=max_episode_steps, **kwargs)
+
+
+__all__ = ["ENV_IDS", "STATE_NAMES", "TAU_NAMES", "make", "rk4_step", "state_derivative"]

@@ -29,7 +29,7 @@ def thrust_schedule(t: float) -> tuple[float, float, float]:
 def simulate(coeffs: coefficients.CoefficientSet, duration: float = 120.0, dt: float = 0.05) -> dict[str, np.ndarray]:
     """Open-loop rollout through the thruster layout (with lag). Returns time, state and tau arrays."""
     layout = ThrusterLayout.default()
-    steps = int(round(duration / dt))
+    steps = round(duration / dt)
     states = np.empty((steps + 1, STATE_DIM))
     taus = np.empty((steps, 3))
     state = (0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0)

@@ -29,7 +29,7 @@ only). With ``current=None`` the equations are exactly Eq. 3.
 
 Backends
 --------
-One function body (:func:`_equations_of_motion`) is evaluated on component tuples; the
+One function body (:func:`_equations_of_motion`) is evaluated on components; the
 dispatcher picks the elementary operations from the input types:
 
 * ``tuple``/``list`` of floats, or a 1-D ``numpy`` array of shape (8,): plain ``math`` on Python
@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -118,12 +118,44 @@ def _abs_function(ops: Any, smooth_abs: float | None) -> Callable[[Any], Any]:
     return lambda a: sqrt(a * a + eps2)
 
 
-def _equations_of_motion(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, d: Any,
-                         current: Sequence[Any] | None, absf: Callable[[Any], Any]) -> tuple[Any, ...]:
-    """Eq. 3 on component sequences; the single place the physics is written."""
-    _, _, _, psi, u, v, w, r = s
+class ModelParameters(NamedTuple):
+    """Coefficients of Eq. 3 in the form the equations use, derived from a coefficient set.
+
+    Each field is a float, an (N,) array or a CasADi symbol, matching the coefficients it came from.
+    Built by :func:`model_parameters`; derived quantities are computed here, never stored in a set.
+    """
+
+    m11: Any
+    m22: Any
+    m33: Any
+    m44: Any
+    net_weight: Any  # W - B (N), positive down
+    X_u: Any
+    X_uu: Any
+    Y_v: Any
+    Y_vv: Any
+    Z_w: Any
+    Z_ww: Any
+    N_r: Any
+    N_rr: Any
+
+
+def model_parameters(coeffs: Any) -> ModelParameters:
+    """The :class:`ModelParameters` of a coefficient set, batch, or symbolic stand-in."""
+    if isinstance(coeffs, ModelParameters):
+        return coeffs
+    m11, m22, m33, m44 = effective_inertias(coeffs)
+    c = coeffs
+    return ModelParameters(m11, m22, m33, m44, c.weight - c.buoyancy,
+                           c.X_u, c.X_uu, c.Y_v, c.Y_vv, c.Z_w, c.Z_ww, c.N_r, c.N_rr)
+
+
+def _equations_of_motion(ops: Any, psi: Any, u: Any, v: Any, w: Any, r: Any, t: Sequence[Any],
+                         p: ModelParameters, d: Any, current: Sequence[Any] | None,
+                         absf: Callable[[Any], Any]) -> tuple[Any, ...]:
+    """Eq. 3: the single place the physics is written. Positions do not enter the dynamics."""
+    m11, m22, m33, m44, net_weight, X_u, X_uu, Y_v, Y_vv, Z_w, Z_ww, N_r, N_rr = p
     tau_x, tau_z, tau_n = t
-    m11, m22, m33, m44 = effective_inertias(c)
     cpsi = ops.cos(psi)
     spsi = ops.sin(psi)
     if current is None:
@@ -132,12 +164,12 @@ def _equations_of_motion(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, d
     else:
         v_n, v_e, v_d = current
         u_c = v_n * cpsi + v_e * spsi
-        v_c = -v_n * spsi + v_e * cpsi
+        v_c = v_e * cpsi - v_n * spsi
         u_r, v_r, w_r = u - u_c, v - v_c, w - v_d
-    du_r = (m22 * v_r * r + c.X_u * u_r + c.X_uu * absf(u_r) * u_r + tau_x) / m11
-    dv_r = (-m11 * u_r * r + c.Y_v * v_r + c.Y_vv * absf(v_r) * v_r + d) / m22
-    dw_r = ((c.weight - c.buoyancy) + c.Z_w * w_r + c.Z_ww * absf(w_r) * w_r + tau_z) / m33
-    dr = ((m11 - m22) * u_r * v_r + c.N_r * r + c.N_rr * absf(r) * r + tau_n) / m44
+    du_r = (m22 * v_r * r + X_u * u_r + X_uu * absf(u_r) * u_r + tau_x) / m11
+    dv_r = (d - m11 * u_r * r + Y_v * v_r + Y_vv * absf(v_r) * v_r) / m22
+    dw_r = (net_weight + Z_w * w_r + Z_ww * absf(w_r) * w_r + tau_z) / m33
+    dr = ((m11 - m22) * u_r * v_r + N_r * r + N_rr * absf(r) * r + tau_n) / m44
     return (
         u * cpsi - v * spsi,
         u * spsi + v * cpsi,
@@ -150,20 +182,41 @@ def _equations_of_motion(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, d
     )
 
 
-def _rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], c: Any, dt: float, d: Any,
-                    current: Sequence[Any] | None, absf: Callable[[Any], Any], substeps: int) -> tuple[Any, ...]:
-    """Classic fixed-step RK4 on component tuples, ``substeps`` steps of ``dt / substeps``."""
+def derivative_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, d: Any,
+                          current: Sequence[Any] | None, absf: Callable[[Any], Any]) -> tuple[Any, ...]:
+    """Eq. 3 on a component sequence ``s`` (8 items) - the entry point the environments use."""
+    return _equations_of_motion(ops, s[3], s[4], s[5], s[6], s[7], t, p, d, current, absf)
+
+
+def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
+                   current: Sequence[Any] | None, absf: Callable[[Any], Any], substeps: int = 1) -> tuple[Any, ...]:
+    """Fixed-step RK4 on component sequences, ``substeps`` steps of ``dt / substeps``.
+
+    Generic over the backend (only arithmetic on components). Inputs are held constant over the step.
+    Stage values of x, y, z are never formed: the dynamics do not depend on them.
+    """
+    f = _equations_of_motion
     h = dt / substeps
     half = 0.5 * h
     sixth = h / 6.0
-    f = _equations_of_motion
+    x, y, z, psi, u, v, w, r = s
     for _ in range(substeps):
-        k1 = f(ops, s, t, c, d, current, absf)
-        k2 = f(ops, [a + half * b for a, b in zip(s, k1)], t, c, d, current, absf)
-        k3 = f(ops, [a + half * b for a, b in zip(s, k2)], t, c, d, current, absf)
-        k4 = f(ops, [a + h * b for a, b in zip(s, k3)], t, c, d, current, absf)
-        s = tuple(a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
-    return tuple(s)
+        k1 = f(ops, psi, u, v, w, r, t, p, d, current, absf)
+        k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
+               t, p, d, current, absf)
+        k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
+               t, p, d, current, absf)
+        k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
+               t, p, d, current, absf)
+        x = x + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
+        y = y + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
+        z = z + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2])
+        psi = psi + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3])
+        u = u + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4])
+        v = v + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5])
+        w = w + sixth * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6])
+        r = r + sixth * (k1[7] + 2.0 * (k2[7] + k3[7]) + k4[7])
+    return (x, y, z, psi, u, v, w, r)
 
 
 def _check_length(name: str, values: Sequence[Any], n: int) -> None:
@@ -227,7 +280,7 @@ def state_derivative(state: Any, tau: Any, coeffs: Any, sway_disturbance: Any = 
         The derivative, in the container kind of ``state`` (tuple, array, or CasADi column).
     """
     ops, s, t, d, cur, pack = _dispatch(state, tau, sway_disturbance, current)
-    return pack(_equations_of_motion(ops, s, t, coeffs, d, cur, _abs_function(ops, smooth_abs)))
+    return pack(derivative_components(ops, s, t, model_parameters(coeffs), d, cur, _abs_function(ops, smooth_abs)))
 
 
 def rk4_step(state: Any, tau: Any, coeffs: Any, dt: float, sway_disturbance: Any = 0.0, current: Any = None,
@@ -240,8 +293,8 @@ def rk4_step(state: Any, tau: Any, coeffs: Any, dt: float, sway_disturbance: Any
     if substeps < 1:
         raise ValueError(f"substeps must be >= 1, got {substeps}")
     ops, s, t, d, cur, pack = _dispatch(state, tau, sway_disturbance, current)
-    return pack(_rk4_components(ops, s, t, coeffs, float(dt) if not _is_casadi(dt) else dt, d, cur,
-                                _abs_function(ops, smooth_abs), substeps))
+    return pack(rk4_components(ops, s, t, model_parameters(coeffs), float(dt) if not _is_casadi(dt) else dt, d, cur,
+                               _abs_function(ops, smooth_abs), substeps))
 
 
 def kinetic_energy(state: Any, coeffs: Any) -> Any:

@@ -18,7 +18,7 @@ Sign conventions (those of Eq. 3, Fossen's):
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
@@ -83,6 +83,30 @@ UNITS: Mapping[str, str] = MappingProxyType({n: u for group in SECTIONS.values()
 DESCRIPTIONS: Mapping[str, str] = MappingProxyType({n: d for group in SECTIONS.values() for n, _, d in group})
 _POSITIVE_NAMES = ("mass", "I_z", "length", "width", "height", "density")
 _NON_NEGATIVE_NAMES = ("weight", "buoyancy")
+
+
+class FrozenMapping(Mapping[str, Any]):
+    """A read-only, picklable mapping (``types.MappingProxyType`` cannot be pickled or deep-copied)."""
+
+    __slots__ = ("_data",)
+
+    def __init__(self, data: Mapping[str, Any] | None = None) -> None:
+        self._data = dict(data or {})
+
+    def __getitem__(self, key: str) -> Any:
+        return self._data[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __repr__(self) -> str:
+        return f"FrozenMapping({self._data!r})"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (FrozenMapping, (self._data,))
 
 
 class CoefficientError(ValueError):
@@ -245,7 +269,7 @@ class CoefficientSet:
                 raise CoefficientError(f"notes: unknown field {key!r}")
             if not isinstance(text, str):
                 raise CoefficientError(f"notes.{key}: expected a string, got {text!r}")
-        object.__setattr__(self, "notes", MappingProxyType(notes))
+        object.__setattr__(self, "notes", FrozenMapping(notes))
         if self.uncertainty is not None and not isinstance(self.uncertainty, Uncertainty):
             raise CoefficientError(f"uncertainty: expected an Uncertainty, got {type(self.uncertainty).__name__}")
 

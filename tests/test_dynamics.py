@@ -144,9 +144,17 @@ def test_hong2022_rises_at_terminal_heave_speed():
 def test_kinetic_energy_never_increases_without_thrust(coeffs, seed):
     rng = np.random.default_rng(seed)
     state = (0.0, 0.0, 10.0, rng.uniform(-3, 3), *rng.uniform(-2, 2, 3), rng.uniform(-2, 2))
+    m = np.array([coeffs.m11, coeffs.m22, coeffs.m33, coeffs.m44])
     energy = kinetic_energy(state, coeffs)
-    dt = 0.01
+    # Energy bounds every velocity and rate: |nu_i| <= sqrt(2 E / m_i). A step with (rate x dt) <= 0.02 keeps
+    # RK4's local truncation error, ~(rate dt)^5 / 120, below 1e-10 relative, hence the 1e-9 tolerance.
+    fastest = math.sqrt(2.0 * energy / m.min()) + 1e-9
+    dt = min(0.01, 0.02 / fastest)
     for _ in range(300):
+        # Continuous time, exactly: dE/dt = nu^T M nu' = damping power <= 0 (Coriolis terms cancel).
+        deriv = np.asarray(state_derivative(state, (0.0, 0.0, 0.0), coeffs))
+        power = float(np.dot(m * np.asarray(state[4:]), deriv[4:]))
+        assert power <= 1e-12 * max(1.0, energy)
         state = rk4_step(state, (0.0, 0.0, 0.0), coeffs, dt)
         new_energy = kinetic_energy(state, coeffs)
         assert new_energy <= energy * (1 + 1e-9) + 1e-12

@@ -1,0 +1,386 @@
+"""The composition every environment shares: dynamics + thrusters + disturbances + task, stepped once.
+
+:class:`Simulation` holds the resolved, validated configuration. Its per-episode sampling
+(:meth:`Simulation.sample_episode`) is scalar Python drawing from one generator; its per-step update
+(:meth:`Simulation.step`) is written against :mod:`auv_env.ops`, so :class:`auv_env.env.AUVEnv` runs it
+on floats and :class:`auv_env.vector.AUVVectorEnv` on ``(N,)`` arrays. There is no second copy of the
+physics, the thruster model, the disturbance processes or the rewards.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+import coefficients as coefficient_sets
+from auv_env import dynamics
+from auv_env.disturbances import Process, make_current, make_sway_disturbance
+from auv_env.randomization import Randomization
+from auv_env.tasks.base import ObservationSpec, Task
+from auv_env.thrusters import ThrusterLayout, layout_from_config
+from coefficients import CoefficientSet
+
+ACTION_MODES = ("wrench", "thrusters")
+#: Per-step normal draws are taken from the episode's generator in blocks of this many steps.
+NOISE_BLOCK = 128
+_SAT_TOL = 1e-9
+
+COMMON_OBSERVATION: tuple[ObservationSpec, ...] = (
+    ObservationSpec("surge_speed", "u, body surge velocity over ground", "m/s", 5.0),
+    ObservationSpec("sway_speed", "v, body sway velocity over ground", "(m/s) / 0.5", 5.0),
+    ObservationSpec("heave_speed", "w, body heave velocity over ground", "(m/s) / 0.5", 5.0),
+    ObservationSpec("yaw_rate", "r, yaw rate", "(rad/s) / 0.5", 5.0),
+    ObservationSpec("depth", "z scaled to [-1, 1] over [0, max_depth]", "2 z / max_depth - 1", 5.0),
+)
+DISTURBANCE_OBSERVATION: tuple[ObservationSpec, ...] = (
+    ObservationSpec("sway_disturbance", "d_Y, the sway disturbance force (only with observe_disturbance)",
+                    "N / 10", 5.0),
+    ObservationSpec("current_surge", "current along body x (only with observe_disturbance)", "m/s", 5.0),
+    ObservationSpec("current_sway", "current along body y (only with observe_disturbance)", "m/s", 5.0),
+)
+
+
+def observation_spec(layout: ThrusterLayout, task: Task,
+                     observe_disturbance: bool) -> tuple[ObservationSpec, ...]:
+    """Observation components, in order: common part, one thrust level per thruster, task part, disturbance."""
+    thrust = tuple(
+        ObservationSpec(f"thrust_{t.name}", f"thrust of the {t.name} thruster over its limit", "-", 1.0)
+        for t in layout.thrusters)
+    extra = DISTURBANCE_OBSERVATION if observe_disturbance else ()
+    return COMMON_OBSERVATION + thrust + task.observation_spec + extra
+
+
+@dataclass
+class Episode:
+    """Everything drawn at a reset for one vehicle (scalars and tuples)."""
+
+    coefficients: CoefficientSet
+    state: tuple[float, ...]
+    ref: dict[str, Any]
+    progress: dict[str, Any]
+    disturbance: tuple[float, ...]
+    current: tuple[float, ...]
+    noise: np.ndarray | None  # (NOISE_BLOCK, n_noise)
+
+
+class SimState:
+    """Per-episode mutable state of one vehicle (floats) or N vehicles (arrays), owned by an env."""
+
+    __slots__ = ("control_energy", "current", "disturbance", "failed", "forces", "path_length", "progress",
+                 "reached", "saturated_time", "squared_errors", "state", "steps", "t", "thruster_energy",
+                 "time_to_goal")
+
+    def __init__(self, episode: Episode, n_thrusters: int, n_errors: int) -> None:
+        self.state: tuple[Any, ...] = episode.state
+        self.forces: tuple[Any, ...] = (0.0,) * n_thrusters
+        self.t: Any = 0.0
+        self.steps: Any = 0
+        self.disturbance: tuple[Any, ...] = episode.disturbance
+        self.current: tuple[Any, ...] = episode.current
+        self.progress: dict[str, Any] = dict(episode.progress)
+        self.path_length: Any = 0.0
+        self.control_energy: Any = 0.0
+        self.thruster_energy: Any = 0.0
+        self.saturated_time: Any = 0.0
+        self.squared_errors: tuple[Any, ...] = (0.0,) * n_errors
+        self.reached: Any = False
+        self.failed: Any = False
+        self.time_to_goal: Any = math.nan
+
+
+class StepResult:
+    """Outputs of one generic step (components)."""
+
+    __slots__ = ("current", "disturbance", "failed", "observation", "reward", "success", "tau", "terminated")
+
+    def __init__(self, observation: list[Any], reward: Any, terminated: Any, success: Any, failed: Any,
+                 tau: tuple[Any, ...], disturbance: Any, current: Any) -> None:
+        self.observation = observation
+        self.reward = reward
+        self.terminated = terminated
+        self.success = success
+        self.failed = failed
+        self.tau = tau
+        self.disturbance = disturbance
+        self.current = current
+
+
+def _matvec(sparse_rows: tuple[tuple[tuple[int, float], ...], ...], vec: Sequence[Any]) -> tuple[Any, ...]:
+    """``M @ vec`` for a matrix given by its non-zero entries per row (generic over the backend)."""
+    out = []
+    for row in sparse_rows:
+        acc = 0.0
+        for i, m in row:
+            acc = acc + m * vec[i]
+        out.append(acc)
+    return tuple(out)
+
+
+class Simulation:
+    """Resolved configuration plus the sampling and stepping code shared by the single and vector envs.
+
+    Args:
+        task: The control task.
+        coefficients: Nominal set: a name, a TOML path, or a :class:`coefficients.CoefficientSet`.
+        randomization: Randomisation spec (see :mod:`auv_env.randomization`), or None.
+        perturbation: Shorthand for ``randomization={"perturbation": p}``; not both.
+        disturbance: Sway-disturbance process spec (see :mod:`auv_env.disturbances`).
+        current: Ocean-current process spec.
+        dt: Control period (s).
+        substeps: RK4 steps per control period.
+        action_mode: ``"wrench"`` or ``"thrusters"``.
+        thruster_lag: Apply each thruster's first-order lag.
+        thrusters: Thruster layout (None: the default layout).
+        observe_disturbance: Append the sway disturbance and body-frame current to the observation.
+        max_depth: Depth (m) beyond which the episode fails; reaching z < 0 (broaching) fails too.
+        action_cost: Reward penalty per unit mean squared normalised action, per step.
+    """
+
+    def __init__(self, task: Task, coefficients: Any = "hong2022", randomization: Any = None,
+                 perturbation: float | None = None, disturbance: Any = "ou", current: Any = None,
+                 dt: float = 0.2, substeps: int = 1, action_mode: str = "wrench", thruster_lag: bool = True,
+                 thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
+                 action_cost: float = 0.05) -> None:
+        self.task = task
+        self.nominal = coefficient_sets.resolve(coefficients)
+        if perturbation is not None and randomization is not None:
+            raise ValueError("give either randomization or perturbation, not both")
+        if perturbation is not None:
+            if isinstance(perturbation, bool) or not isinstance(perturbation, (int, float)) or not (
+                    0.0 <= perturbation < 1.0):
+                raise ValueError(f"perturbation must be a number in [0, 1), got {perturbation!r}")
+            randomization = perturbation if perturbation > 0 else None
+        self.randomization: Randomization | None = Randomization.from_config(randomization)
+        if self.randomization is not None:  # fail at construction, not at the first reset
+            self.randomization.sample(self.nominal, np.random.default_rng(0))
+        self.disturbance: Process = make_sway_disturbance(disturbance)
+        self.current: Process = make_current(current)
+        if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        if not (isinstance(substeps, int) and substeps >= 1):
+            raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {list(ACTION_MODES)}, got {action_mode!r}")
+        if not isinstance(thruster_lag, bool):
+            raise ValueError(f"thruster_lag must be True or False, got {thruster_lag!r}")
+        if not isinstance(observe_disturbance, bool):
+            raise ValueError(f"observe_disturbance must be True or False, got {observe_disturbance!r}")
+        if not (isinstance(max_depth, (int, float)) and math.isfinite(max_depth) and max_depth > 0):
+            raise ValueError(f"max_depth must be a positive number of metres, got {max_depth!r}")
+        if not (isinstance(action_cost, (int, float)) and math.isfinite(action_cost) and action_cost >= 0):
+            raise ValueError(f"action_cost must be a non-negative number, got {action_cost!r}")
+        self.dt, self.substeps = float(dt), substeps
+        self.action_mode, self.thruster_lag = action_mode, thruster_lag
+        self.observe_disturbance = observe_disturbance
+        self.max_depth, self.action_cost = float(max_depth), float(action_cost)
+        self.layout: ThrusterLayout = layout_from_config(thrusters)
+        self._prepare_thruster_constants()
+        self.n_sway_noise = self.disturbance.n_noise
+        self.n_noise = self.disturbance.n_noise + self.current.n_noise
+        self.observation_spec = observation_spec(self.layout, task, observe_disturbance)
+        self.action_dim = 3 if action_mode == "wrench" else self.layout.count
+
+    # -- constants -----------------------------------------------------------------------------
+    def _prepare_thruster_constants(self) -> None:
+        layout = self.layout
+        self.B_rows = tuple(tuple(float(v) for v in row) for row in layout.allocation_matrix)
+        self.B_sparse = tuple(tuple((i, b) for i, b in enumerate(row) if b != 0.0) for row in self.B_rows)
+        self.P_rows = tuple(tuple(float(v) for v in row) for row in layout.pseudo_inverse)
+        self.P_sparse = tuple(tuple((j, p) for j, p in enumerate(row) if abs(p) > 1e-14) for row in self.P_rows)
+        self.f_max = tuple(float(v) for v in layout.max_forces)
+        self.f_min = tuple(float(v) for v in layout.min_forces)
+        pos, neg = layout.wrench_limits
+        self.thrust_scales = tuple((-1.0 / lo, 1.0 / hi) for lo, hi in zip(self.f_min, self.f_max))
+        self.symmetric_thrust = all(-lo == hi for lo, hi in zip(self.f_min, self.f_max))
+        self.tau_pos = tuple(float(v) for v in pos)
+        self.tau_neg = tuple(float(v) for v in neg)
+        self.symmetric_wrench = self.tau_pos == self.tau_neg
+        self.P_scaled_sparse = tuple(tuple((j, p * self.tau_pos[j]) for j, p in row) for row in self.P_sparse)
+        decay, average = [], []
+        for T in layout.time_constants.tolist():
+            if self.thruster_lag and T > 0:
+                a = math.exp(-self.dt / T)
+                decay.append(a)
+                average.append(T / self.dt * (1.0 - a))  # mean of the exponential response over the step
+            else:
+                decay.append(0.0)
+                average.append(0.0)
+        self.lag_decay, self.lag_average = tuple(decay), tuple(average)
+
+    def action_to_wrench(self, action: Sequence[float]) -> np.ndarray:
+        """The ``tau`` a normalised action requests (before saturation and lag), as an array."""
+        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        if self.action_mode == "wrench":
+            return np.where(a >= 0, a * np.array(self.tau_pos), a * np.array(self.tau_neg))
+        return self.layout.wrench(self.layout.forces_from_commands(a))
+
+    def wrench_to_action(self, tau: Sequence[float]) -> np.ndarray:
+        """The normalised wrench-mode action that requests ``tau`` (clipped to [-1, 1])."""
+        t = np.asarray(tau, dtype=float)
+        a = np.where(t >= 0, t / np.array(self.tau_pos), t / np.array(self.tau_neg))
+        return np.clip(a, -1.0, 1.0)
+
+    # -- per episode (scalar) --------------------------------------------------------------------
+    def sample_episode(self, rng: np.random.Generator, coefficients: CoefficientSet | None = None) -> Episode:
+        """Draw one episode: coefficients, start state and reference, disturbance/current state, noise.
+
+        The order of draws is fixed: this is what makes a vector sub-environment and a single
+        environment seeded alike identical.
+        """
+        if coefficients is None:
+            coeffs = self.nominal if self.randomization is None else self.randomization.sample(self.nominal, rng)
+        else:
+            coeffs = coefficient_sets.resolve(coefficients)
+        state, ref = self.task.sample(rng)
+        progress = self.task.init_progress(ref, state)
+        dist = self.disturbance.reset(rng)
+        cur = self.current.reset(rng)
+        noise = rng.standard_normal((NOISE_BLOCK, self.n_noise)) if self.n_noise else None
+        return Episode(coeffs, tuple(float(v) for v in state), ref, progress, dist, cur, noise)
+
+    def new_sim_state(self, episode: Episode) -> SimState:
+        """Fresh per-episode state."""
+        return SimState(episode, self.layout.count, len(self.task.error_names))
+
+    # -- per step (generic) ----------------------------------------------------------------------
+    def commanded_forces(self, ops: Any, action: Sequence[Any]) -> tuple[list[Any], Any]:
+        """Thruster force commands (limited) from a normalised action, and whether any is at a limit."""
+        f_min, f_max = self.f_min, self.f_max
+        if self.action_mode == "wrench":
+            if self.symmetric_wrench:  # B^+ diag(tau_max) a in one product
+                raw = _matvec(self.P_scaled_sparse, action)
+            else:
+                tau = [a * ops.where(a >= 0.0, p, n) for a, p, n in zip(action, self.tau_pos, self.tau_neg)]
+                raw = _matvec(self.P_sparse, tau)
+        elif self.symmetric_thrust:
+            raw = [a * hi for a, hi in zip(action, f_max)]
+        else:
+            raw = [a * ops.where(a >= 0.0, hi, -lo) for a, lo, hi in zip(action, f_min, f_max)]
+        saturated = False
+        forces = []
+        for f, lo, hi in zip(raw, f_min, f_max):
+            saturated = saturated | (f >= hi * (1.0 - _SAT_TOL)) | (f <= lo * (1.0 - _SAT_TOL))
+            forces.append(ops.clip(f, lo, hi))
+        return forces, saturated
+
+    def observation(self, ops: Any, sim: SimState, task_obs: list[Any], disturbance: Any,
+                    current: Any) -> list[Any]:
+        """Full observation components: common part, thrust levels, task part, optional disturbance."""
+        s = sim.state
+        obs = [
+            ops.clip(s[4], -5.0, 5.0),
+            ops.clip(s[5] / 0.5, -5.0, 5.0),
+            ops.clip(s[6] / 0.5, -5.0, 5.0),
+            ops.clip(s[7] / 0.5, -5.0, 5.0),
+            ops.clip(2.0 * s[2] / self.max_depth - 1.0, -5.0, 5.0),
+        ]
+        if self.symmetric_thrust:
+            obs += [f * inv_hi for f, (_, inv_hi) in zip(sim.forces, self.thrust_scales)]
+        else:
+            obs += [f * ops.where(f >= 0.0, inv_hi, inv_lo)
+                    for f, (inv_lo, inv_hi) in zip(sim.forces, self.thrust_scales)]
+        obs += task_obs
+        if self.observe_disturbance:
+            if current is None:
+                u_c = v_c = ops.zeros_like(s[0])
+            else:
+                c, sn = ops.cos(s[3]), ops.sin(s[3])
+                u_c, v_c = current[0] * c + current[1] * sn, current[1] * c - current[0] * sn
+            obs += [ops.clip(disturbance / 10.0, -5.0, 5.0), ops.clip(u_c, -5.0, 5.0), ops.clip(v_c, -5.0, 5.0)]
+        return obs
+
+    def initial_observation(self, ops: Any, sim: SimState, ref: Mapping[str, Any]) -> list[Any]:
+        """Observation at a reset (no step taken)."""
+        result = self.task.evaluate(ops, ref, sim.progress, sim.state, sim.t)
+        return self.observation(ops, sim, result.observation, self.disturbance.value(ops, sim.disturbance, sim.t),
+                                self.current.value(ops, sim.current, sim.t))
+
+    def step(self, ops: Any, sim: SimState, params: dynamics.ModelParameters, ref: Mapping[str, Any],
+             action: Sequence[Any], noise: Sequence[Any]) -> StepResult:
+        """Advance ``sim`` by one control period under a (clipped, finite) normalised ``action``."""
+        dt = self.dt
+        commanded, saturated = self.commanded_forces(ops, action)
+        if self.thruster_lag:
+            old = sim.forces
+            delivered = [c + (f - c) * m for f, c, m in zip(old, commanded, self.lag_average)]
+            sim.forces = tuple([c + (f - c) * a for f, c, a in zip(old, commanded, self.lag_decay)])
+        else:
+            delivered = commanded
+            sim.forces = tuple(commanded)
+        tau = _matvec(self.B_sparse, delivered)
+        d = self.disturbance.value(ops, sim.disturbance, sim.t)
+        cur = self.current.value(ops, sim.current, sim.t)
+        previous = sim.state
+        sim.state = s = dynamics.rk4_components(ops, previous, tau, params, dt, d, cur, ops.abs, self.substeps)
+        k = self.n_sway_noise
+        sim.disturbance = self.disturbance.step(ops, sim.disturbance, sim.t, dt, noise[:k])
+        sim.current = self.current.step(ops, sim.current, sim.t, dt, noise[k:])
+        sim.t = t = sim.t + dt
+        sim.steps = sim.steps + 1
+        task = self.task
+        result = task.evaluate(ops, ref, sim.progress, s, t)
+        sim.progress = result.progress
+        z = s[2]
+        failed = result.failure | (z < 0.0) | (z > self.max_depth)
+        success = result.success
+        terminated = failed | (success & task.success_terminates)
+        action_sq = 0.0
+        for a in action:
+            action_sq = action_sq + a * a
+        # bool * float is 0.0 or the value, on Python bools and numpy arrays alike
+        reward = (result.reward - self.action_cost / len(action) * action_sq
+                  + success * task.success_bonus - failed * task.failure_penalty)
+        # episode metrics
+        dx, dy, dz = s[0] - previous[0], s[1] - previous[1], z - previous[2]
+        sim.path_length = sim.path_length + ops.sqrt(dx * dx + dy * dy + dz * dz)
+        sim.control_energy = sim.control_energy + (tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]) * dt
+        thrust_sq = 0.0
+        for f in delivered:
+            thrust_sq = thrust_sq + f * f
+        sim.thruster_energy = sim.thruster_energy + thrust_sq * dt
+        sim.saturated_time = sim.saturated_time + saturated * dt
+        sim.squared_errors = tuple([acc + e * e for acc, e in zip(sim.squared_errors, result.errors)])
+        sim.time_to_goal = ops.where(success & (sim.reached == False), t, sim.time_to_goal)  # noqa: E712
+        sim.reached = sim.reached | success
+        sim.failed = sim.failed | failed
+        if self.observe_disturbance:
+            d_obs = self.disturbance.value(ops, sim.disturbance, t)
+            cur_obs = self.current.value(ops, sim.current, t)
+        else:
+            d_obs = cur_obs = None
+        obs = self.observation(ops, sim, result.observation, d_obs, cur_obs)
+        return StepResult(obs, reward, terminated, success, failed, tau, d, cur)
+
+    def episode_metrics(self, ops: Any, sim: SimState) -> dict[str, Any]:
+        """Metrics of the episode so far (call at its end): success, time to goal, RMS errors, energy."""
+        steps = ops.maximum(sim.steps, 1)
+        rms = {name: ops.sqrt(acc / steps) for name, acc in zip(self.task.error_names, sim.squared_errors)}
+        metrics = {
+            "success": self.task.episode_success(ops, sim.reached, sim.failed, rms),
+            "failed": sim.failed,
+            "time_to_goal": sim.time_to_goal,
+            "duration": sim.t,
+            "path_length": sim.path_length,
+            "control_energy": sim.control_energy,
+            "thruster_energy": sim.thruster_energy,
+            "saturated_time": sim.saturated_time,
+        }
+        metrics.update({f"rms_{name}": value for name, value in rms.items()})
+        return metrics
+
+    def describe(self) -> dict[str, Any]:
+        """The resolved configuration as plain data (for run folders)."""
+        return {
+            "task": {"name": self.task.name, **self.task.describe()},
+            "coefficients": self.nominal.name,
+            "randomization": None if self.randomization is None else self.randomization.describe(),
+            "disturbance": self.disturbance.describe(),
+            "current": self.current.describe(),
+            "dt": self.dt, "substeps": self.substeps, "action_mode": self.action_mode,
+            "thruster_lag": self.thruster_lag, "observe_disturbance": self.observe_disturbance,
+            "max_depth": self.max_depth, "action_cost": self.action_cost,
+        }

@@ -1,0 +1,120 @@
+"""The task interface: references, observation, reward, termination and metrics of one control problem.
+
+A task has two halves:
+
+* **per-episode sampling** (:meth:`Task.sample`, :meth:`Task.init_progress`), scalar Python run once per
+  reset from the environment's RNG - the single and the vector environment call the same code for each
+  vehicle, so a sub-environment of the vector env and a single env seeded alike draw the same episode;
+* **per-step evaluation** (:meth:`Task.evaluate`), written against :mod:`auv_env.ops`, so the same code
+  runs on floats (one vehicle) and on ``(N,)`` arrays (N vehicles).
+
+A task's reference (``ref``) is a dict of floats and of per-episode tables (tuples of floats in the
+single env, ``(N, K)`` arrays in the vector env; read them with ``ops.take``). Its progress (``prog``) is
+a dict of floats/ints carried from step to step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+
+class TaskStep(NamedTuple):
+    """What :meth:`Task.evaluate` returns for one step (components: floats or arrays)."""
+
+    observation: list[Any]   # task-specific observation components (already scaled)
+    reward: Any              # task reward, before the action cost and terminal bonus/penalty
+    success: Any             # bool: the task's goal is reached now
+    failure: Any             # bool: a task-specific failure (e.g. lost the path)
+    errors: tuple[Any, ...]  # tracking errors, in ``error_names`` order, for RMS metrics
+    progress: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class ObservationSpec:
+    """Name, meaning, unit and bound of one observation component (for docs and the Box space)."""
+
+    name: str
+    meaning: str
+    scale: str
+    bound: float
+
+
+class Task:
+    """Base class; concrete tasks live in this package."""
+
+    #: Short identifier.
+    name: str = ""
+    #: Observation components this task appends after the common ones.
+    observation_spec: tuple[ObservationSpec, ...] = ()
+    #: Tracking errors reported as ``rms_<name>`` episode metrics.
+    error_names: tuple[str, ...] = ()
+    #: Whether reaching the goal ends the episode (``terminated``).
+    success_terminates: bool = True
+    #: Added to the reward on the step the goal is reached.
+    success_bonus: float = 10.0
+    #: Subtracted from the reward on a failure (broaching, leaving the depth range, task failure).
+    failure_penalty: float = 10.0
+    #: Keys of ``ref`` holding per-episode tables (fixed length ``table_length``).
+    table_keys: tuple[str, ...] = ()
+
+    @property
+    def table_length(self) -> int:
+        """Length of each reference table."""
+        return 0
+
+    def sample(self, rng: np.random.Generator) -> tuple[tuple[float, ...], dict[str, Any]]:
+        """Initial state (8 floats) and the episode's reference (floats and tuples), drawn from ``rng``."""
+        raise NotImplementedError
+
+    def init_progress(self, ref: Mapping[str, Any], state: Sequence[float]) -> dict[str, Any]:
+        """Progress at the start of the episode (scalar)."""
+        return {}
+
+    def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
+                 t: Any) -> TaskStep:
+        """Observation, reward, success/failure, errors and new progress after a step (generic)."""
+        raise NotImplementedError
+
+    def episode_success(self, ops: Any, reached: Any, failed: Any, rms_errors: Mapping[str, Any]) -> Any:
+        """Success flag reported at the end of an episode (default: the goal was reached, no failure)."""
+        return reached & (failed == False)  # noqa: E712 - works on Python bools and numpy arrays
+
+    def describe(self) -> dict[str, Any]:
+        """The task's parameters as a plain dict."""
+        return {k: v for k, v in vars(self).items() if not k.startswith("_")}
+
+
+def check_range(owner: str, key: str, value: Any, minimum: float | None = None) -> tuple[float, float]:
+    """Validate a ``(low, high)`` pair, naming the owner and key in errors."""
+    try:
+        low, high = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{owner}: {key} must be a (low, high) pair, got {value!r}") from None
+    if not (math.isfinite(low) and math.isfinite(high) and low <= high):
+        raise ValueError(f"{owner}: {key} must be finite with low <= high, got {value!r}")
+    if minimum is not None and low < minimum:
+        raise ValueError(f"{owner}: {key} must be >= {minimum}, got {value!r}")
+    return (low, high)
+
+
+def check_positive(owner: str, **values: Any) -> None:
+    """Validate positive finite numbers, naming the owner and key in errors."""
+    for key, value in values.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{owner}: {key} must be a positive number, got {value!r}")
+
+
+def false_like(ops: Any, like: Any) -> Any:
+    """``False`` as a Python bool or an array of the shape of ``like`` (for tasks with no such event)."""
+    return ops.zeros_like(like) != 0.0
+
+
+def body_frame_error(ops: Any, dx: Any, dy: Any, psi: Any) -> tuple[Any, Any]:
+    """An NED horizontal vector (dx, dy) expressed in the body frame of heading ``psi``."""
+    c, s = ops.cos(psi), ops.sin(psi)
+    return c * dx + s * dy, c * dy - s * dx

@@ -1,0 +1,135 @@
+"""Depth, heading and surge-speed tracking: the classic autopilot problem."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from auv_env.ops import wrap_angle
+from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range, false_like
+
+_CLIP = 5.0
+
+
+class DepthHeadingTask(Task):
+    """Track piecewise references for depth, heading and surge speed.
+
+    The episode is split into ``n_segments`` segments of ``segment_duration`` s. At each segment start the
+    references move to new targets, either as a step or smoothly (a raised-cosine blend over
+    ``blend_time`` s), chosen per segment with probability ``smooth_probability``.
+
+    Args:
+        n_segments: Number of reference segments (>= 1); after the last one the references hold.
+        segment_duration: Duration of each segment (s).
+        blend_time: Duration of a smooth transition (s).
+        smooth_probability: Probability that a transition is smooth rather than a step.
+        depth_range: Start depth (m), uniform.
+        depth_limits: Depth references are kept inside these (m).
+        max_depth_change: Depth-reference change per segment (m), uniform in +/- this.
+        max_heading_change: Heading-reference change per segment (rad), uniform in +/- this.
+        speed_range: Surge-speed reference (m/s), uniform.
+        depth_tolerance: Depth error scale of the reward (m).
+        heading_tolerance: Heading error scale of the reward (rad).
+        speed_tolerance: Speed error scale of the reward (m/s).
+        success_rms_depth: Episode success needs an RMS depth error below this (m).
+        success_rms_heading: ... and an RMS heading error below this (rad).
+    """
+
+    name = "depth_heading"
+    observation_spec = (
+        ObservationSpec("depth_error", "depth reference minus depth", "m / 5", _CLIP),
+        ObservationSpec("heading_error_sin", "sine of heading reference minus heading", "-", 1.0),
+        ObservationSpec("heading_error_cos", "cosine of heading reference minus heading", "-", 1.0),
+        ObservationSpec("speed_error", "surge-speed reference minus surge speed", "(m/s) / 0.5", _CLIP),
+        ObservationSpec("speed_reference", "surge-speed reference", "m/s", _CLIP),
+    )
+    error_names = ("depth", "heading", "speed")
+    success_terminates = False
+    table_keys = ("z_ref", "psi_ref", "u_ref", "smooth")
+
+    def __init__(self, n_segments: int = 6, segment_duration: float = 20.0, blend_time: float = 8.0,
+                 smooth_probability: float = 0.5, depth_range: Sequence[float] = (5.0, 20.0),
+                 depth_limits: Sequence[float] = (2.0, 40.0), max_depth_change: float = 5.0,
+                 max_heading_change: float = 1.6, speed_range: Sequence[float] = (0.3, 0.9),
+                 depth_tolerance: float = 0.5, heading_tolerance: float = 0.2, speed_tolerance: float = 0.1,
+                 success_rms_depth: float = 1.0, success_rms_heading: float = 0.35) -> None:
+        owner = "DepthHeading"
+        if not (isinstance(n_segments, int) and n_segments >= 1):
+            raise ValueError(f"{owner}: n_segments must be an integer >= 1, got {n_segments!r}")
+        check_positive(owner, segment_duration=segment_duration, blend_time=blend_time,
+                       max_depth_change=max_depth_change, max_heading_change=max_heading_change,
+                       depth_tolerance=depth_tolerance, heading_tolerance=heading_tolerance,
+                       speed_tolerance=speed_tolerance, success_rms_depth=success_rms_depth,
+                       success_rms_heading=success_rms_heading)
+        if not 0.0 <= smooth_probability <= 1.0:
+            raise ValueError(f"{owner}: smooth_probability must lie in [0, 1], got {smooth_probability!r}")
+        self.n_segments = n_segments
+        self.segment_duration, self.blend_time = float(segment_duration), float(blend_time)
+        self.smooth_probability = float(smooth_probability)
+        self.depth_range = check_range(owner, "depth_range", depth_range, minimum=0.0)
+        self.depth_limits = check_range(owner, "depth_limits", depth_limits, minimum=0.0)
+        self.speed_range = check_range(owner, "speed_range", speed_range)
+        self.max_depth_change, self.max_heading_change = float(max_depth_change), float(max_heading_change)
+        self.depth_tolerance, self.heading_tolerance = float(depth_tolerance), float(heading_tolerance)
+        self.speed_tolerance = float(speed_tolerance)
+        self.success_rms_depth, self.success_rms_heading = float(success_rms_depth), float(success_rms_heading)
+
+    @property
+    def table_length(self) -> int:
+        """Initial values plus one target per segment."""
+        return self.n_segments + 1
+
+    def sample(self, rng: np.random.Generator) -> tuple[tuple[float, ...], dict[str, Any]]:
+        """Start state and the reference schedule (entry 0 holds the start values)."""
+        z0 = float(rng.uniform(*self.depth_range))
+        psi0 = float(rng.uniform(-math.pi, math.pi))
+        u0 = float(rng.uniform(*self.speed_range))
+        zs, psis, us, smooth = [z0], [psi0], [u0], [0.0]
+        for _ in range(self.n_segments):
+            zs.append(min(max(zs[-1] + float(rng.uniform(-self.max_depth_change, self.max_depth_change)),
+                              self.depth_limits[0]), self.depth_limits[1]))
+            psis.append(psis[-1] + float(rng.uniform(-self.max_heading_change, self.max_heading_change)))
+            us.append(float(rng.uniform(*self.speed_range)))
+            smooth.append(1.0 if rng.uniform() < self.smooth_probability else 0.0)
+        ref = {"z_ref": tuple(zs), "psi_ref": tuple(psis), "u_ref": tuple(us), "smooth": tuple(smooth)}
+        return (0.0, 0.0, z0, psi0, u0, 0.0, 0.0, 0.0), ref
+
+    def references(self, ops: Any, ref: Mapping[str, Any], t: Any) -> tuple[Any, Any, Any]:
+        """Depth (m), heading (rad, unwrapped) and surge-speed (m/s) references at time ``t`` (generic)."""
+        k = ops.to_int(ops.minimum(t / self.segment_duration, float(self.n_segments) - 1e-9))
+        tau = t - k * self.segment_duration
+        smooth = ops.take(ref["smooth"], k + 1)
+        blend = 0.5 * (1.0 - ops.cos(math.pi * ops.minimum(tau / self.blend_time, 1.0)))
+        b = smooth * blend + (1.0 - smooth)
+        out = []
+        for key in ("z_ref", "psi_ref", "u_ref"):
+            start = ops.take(ref[key], k)
+            out.append(start + b * (ops.take(ref[key], k + 1) - start))
+        return out[0], out[1], out[2]
+
+    def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
+                 t: Any) -> TaskStep:
+        """Reward: mean of three Gaussian-shaped scores of the depth, heading and speed errors, in [0, 1]."""
+        z_ref, psi_ref, u_ref = self.references(ops, ref, t)
+        e_z = z_ref - s[2]
+        e_psi = wrap_angle(psi_ref - s[3])
+        e_u = u_ref - s[4]
+        reward = (ops.exp(-(e_z / self.depth_tolerance) ** 2) + ops.exp(-(e_psi / self.heading_tolerance) ** 2)
+                  + ops.exp(-(e_u / self.speed_tolerance) ** 2)) / 3.0
+        obs = [
+            ops.clip(e_z / 5.0, -_CLIP, _CLIP),
+            ops.sin(e_psi),
+            ops.cos(e_psi),
+            ops.clip(e_u / 0.5, -_CLIP, _CLIP),
+            ops.clip(u_ref, -_CLIP, _CLIP),
+        ]
+        never = false_like(ops, e_z)
+        return TaskStep(obs, reward, never, never, (e_z, e_psi, e_u), {})
+
+    def episode_success(self, ops: Any, reached: Any, failed: Any, rms_errors: Mapping[str, Any]) -> Any:
+        """Success: no failure and RMS depth and heading errors under the thresholds."""
+        return (failed == False) & (rms_errors["depth"] < self.success_rms_depth) & (  # noqa: E712
+            rms_errors["heading"] < self.success_rms_heading)

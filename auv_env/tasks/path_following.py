@@ -1,0 +1,173 @@
+"""Path following: track a piecewise-linear 3-D path (random, or a lawn-mower survey pattern)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from auv_env.ops import wrap_angle
+from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range
+
+_CLIP = 5.0
+PATH_KINDS = ("random", "lawnmower")
+
+
+class PathFollowingTask(Task):
+    """Follow the path through ``n_waypoints`` points; progress is the arc length covered.
+
+    Args:
+        path: ``"random"`` (segments of random length, turn and depth change) or ``"lawnmower"``
+            (alternating survey legs and cross legs at constant depth).
+        n_waypoints: Points of the path (>= 2); the episode succeeds past the end of the last segment.
+        segment_length: Random-path segment length (m), uniform.
+        max_turn: Random-path course change between segments (rad), uniform in +/- this.
+        max_depth_change: Random-path depth change per segment (m), uniform in +/- this.
+        depth_limits: Path depths are kept inside these (m).
+        leg_length: Lawn-mower survey-leg length (m).
+        leg_spacing: Lawn-mower spacing between legs (m).
+        depth_range: Start depth (m), uniform.
+        start_offset: Lateral offset of the start from the path (m), uniform in +/- this.
+        start_heading_error: Start heading minus the first course (rad), uniform in +/- this.
+        lost_distance: Cross-track or vertical error (m) at which the episode fails.
+        cross_track_weight: Reward penalty per metre of cross-track error, per step.
+        vertical_weight: Reward penalty per metre of vertical error, per step.
+    """
+
+    name = "path_following"
+    observation_spec = (
+        ObservationSpec("cross_track_error", "horizontal distance to the path, positive to its right", "m / 10", _CLIP),
+        ObservationSpec("vertical_error", "depth minus path depth", "m / 5", _CLIP),
+        ObservationSpec("along_track_remaining", "distance left on the current segment", "m / 20", _CLIP),
+        ObservationSpec("course_error_sin", "sine of path course minus heading", "-", 1.0),
+        ObservationSpec("course_error_cos", "cosine of path course minus heading", "-", 1.0),
+        ObservationSpec("next_turn_sin", "sine of the course change at the segment end", "-", 1.0),
+        ObservationSpec("next_turn_cos", "cosine of the course change at the segment end", "-", 1.0),
+        ObservationSpec("path_remaining", "fraction of the path length still to cover", "-", 1.0),
+    )
+    error_names = ("cross_track", "vertical")
+    table_keys = ("wx", "wy", "wz", "cum")
+
+    def __init__(self, path: str = "random", n_waypoints: int = 4, segment_length: Sequence[float] = (15.0, 25.0),
+                 max_turn: float = 1.3, max_depth_change: float = 3.0, depth_limits: Sequence[float] = (2.0, 40.0),
+                 leg_length: float = 20.0, leg_spacing: float = 8.0, depth_range: Sequence[float] = (5.0, 20.0),
+                 start_offset: float = 3.0, start_heading_error: float = 1.0, lost_distance: float = 15.0,
+                 cross_track_weight: float = 0.05, vertical_weight: float = 0.05) -> None:
+        owner = "PathFollowing"
+        if path not in PATH_KINDS:
+            raise ValueError(f"{owner}: path must be one of {list(PATH_KINDS)}, got {path!r}")
+        if not (isinstance(n_waypoints, int) and n_waypoints >= 2):
+            raise ValueError(f"{owner}: n_waypoints must be an integer >= 2, got {n_waypoints!r}")
+        self.path = path
+        self.n_waypoints = n_waypoints
+        self.segment_length = check_range(owner, "segment_length", segment_length, minimum=1e-3)
+        self.depth_limits = check_range(owner, "depth_limits", depth_limits, minimum=0.0)
+        self.depth_range = check_range(owner, "depth_range", depth_range, minimum=0.0)
+        check_positive(owner, max_turn=max_turn, leg_length=leg_length, leg_spacing=leg_spacing,
+                       lost_distance=lost_distance)
+        for key, value in (("max_depth_change", max_depth_change), ("start_offset", start_offset),
+                           ("start_heading_error", start_heading_error), ("cross_track_weight", cross_track_weight),
+                           ("vertical_weight", vertical_weight)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{owner}: {key} must be a non-negative number, got {value!r}")
+        self.max_turn, self.max_depth_change = float(max_turn), float(max_depth_change)
+        self.leg_length, self.leg_spacing = float(leg_length), float(leg_spacing)
+        self.start_offset, self.start_heading_error = float(start_offset), float(start_heading_error)
+        self.lost_distance = float(lost_distance)
+        self.cross_track_weight, self.vertical_weight = float(cross_track_weight), float(vertical_weight)
+
+    @property
+    def table_length(self) -> int:
+        """Number of path points."""
+        return self.n_waypoints
+
+    def sample(self, rng: np.random.Generator) -> tuple[tuple[float, ...], dict[str, Any]]:
+        """The path, and a start near its beginning."""
+        z0 = float(rng.uniform(*self.depth_range))
+        course = float(rng.uniform(-math.pi, math.pi))
+        first_course = course
+        xs, ys, zs = [0.0], [0.0], [z0]
+        side = 1.0 if rng.uniform() < 0.5 else -1.0
+        for k in range(self.n_waypoints - 1):
+            if self.path == "random":
+                if k > 0:
+                    course += float(rng.uniform(-self.max_turn, self.max_turn))
+                length = float(rng.uniform(*self.segment_length))
+                depth = zs[-1] + float(rng.uniform(-self.max_depth_change, self.max_depth_change))
+                depth = min(max(depth, self.depth_limits[0]), self.depth_limits[1])
+                leg_course = course
+            else:  # lawn-mower: leg, cross leg, reversed leg, cross leg (same side), ...
+                if k % 2 == 0:
+                    leg_course = first_course + (math.pi if (k // 2) % 2 else 0.0)
+                    length = self.leg_length
+                else:
+                    leg_course = first_course + side * 0.5 * math.pi
+                    length = self.leg_spacing
+                depth = z0
+            xs.append(xs[-1] + length * math.cos(leg_course))
+            ys.append(ys[-1] + length * math.sin(leg_course))
+            zs.append(depth)
+        cum = [0.0]
+        for k in range(self.n_waypoints - 1):
+            cum.append(cum[-1] + math.hypot(xs[k + 1] - xs[k], ys[k + 1] - ys[k]))
+        offset = float(rng.uniform(-self.start_offset, self.start_offset))
+        psi0 = wrap_angle(first_course + float(rng.uniform(-self.start_heading_error, self.start_heading_error)))
+        x0, y0 = -offset * math.sin(first_course), offset * math.cos(first_course)
+        ref = {"wx": tuple(xs), "wy": tuple(ys), "wz": tuple(zs), "cum": tuple(cum), "total_length": cum[-1]}
+        return (x0, y0, z0, psi0, 0.3, 0.0, 0.0, 0.0), ref
+
+    def init_progress(self, ref: Mapping[str, Any], state: Sequence[float]) -> dict[str, Any]:
+        """Start on segment 0 at the projection of the start point."""
+        tx, ty = ref["wx"][1] - ref["wx"][0], ref["wy"][1] - ref["wy"][0]
+        length = math.hypot(tx, ty)
+        along = ((state[0] - ref["wx"][0]) * tx + (state[1] - ref["wy"][0]) * ty) / length
+        return {"segment": 0, "arc": min(max(along, 0.0), length)}
+
+    def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
+                 t: Any) -> TaskStep:
+        """Reward: arc length gained minus cross-track and vertical error penalties."""
+        k = prog["segment"]
+        last = self.n_waypoints - 2
+        ax, ay, az = ops.take(ref["wx"], k), ops.take(ref["wy"], k), ops.take(ref["wz"], k)
+        tx, ty = ops.take(ref["wx"], k + 1) - ax, ops.take(ref["wy"], k + 1) - ay
+        tz = ops.take(ref["wz"], k + 1) - az
+        length = ops.hypot(tx, ty)
+        rx, ry = s[0] - ax, s[1] - ay
+        along = (rx * tx + ry * ty) / length
+        cross = (ry * tx - rx * ty) / length
+        fraction = ops.clip(along / length, 0.0, 1.0)
+        vertical = s[2] - (az + fraction * tz)
+        course = ops.atan2(ty, tx)
+        course_error = course - s[3]
+        k2 = ops.minimum(k + 2, self.n_waypoints - 1)
+        nx = ops.take(ref["wx"], k2) - ops.take(ref["wx"], k + 1)
+        ny = ops.take(ref["wy"], k2) - ops.take(ref["wy"], k + 1)
+        has_next = k < last
+        turn = ops.where(has_next, ops.atan2(ny, nx) - course, 0.0)
+        arc = ops.take(ref["cum"], k) + ops.clip(along, 0.0, length)
+        passed_end = along >= length
+        success = passed_end & (k == last)
+        new_segment = k + (passed_end & has_next)
+        obs = [
+            ops.clip(cross / 10.0, -_CLIP, _CLIP),
+            ops.clip(vertical / 5.0, -_CLIP, _CLIP),
+            ops.clip((length - along) / 20.0, -_CLIP, _CLIP),
+            ops.sin(course_error),
+            ops.cos(course_error),
+            ops.sin(turn),
+            ops.cos(turn),
+            ops.clip(1.0 - arc / ref["total_length"], 0.0, 1.0),
+        ]
+        abs_cross, abs_vertical = ops.abs(cross), ops.abs(vertical)
+        reward = (arc - prog["arc"]) - self.cross_track_weight * ops.minimum(abs_cross, 10.0) \
+            - self.vertical_weight * ops.minimum(abs_vertical, 10.0)
+        return TaskStep(
+            observation=obs,
+            reward=reward,
+            success=success,
+            failure=(abs_cross > self.lost_distance) | (abs_vertical > self.lost_distance),
+            errors=(cross, vertical),
+            progress={"segment": new_segment, "arc": arc},
+        )

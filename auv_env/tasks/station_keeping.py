@@ -1,0 +1,103 @@
+"""Station keeping: hold a position and heading against the sway disturbance and a current."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from auv_env.ops import wrap_angle
+from auv_env.tasks.base import (
+    ObservationSpec,
+    Task,
+    TaskStep,
+    body_frame_error,
+    check_positive,
+    check_range,
+    false_like,
+)
+
+_CLIP = 5.0
+
+
+class StationKeepingTask(Task):
+    """Hold ``target`` position and heading.
+
+    The vehicle cannot push sideways: against a cross current it must trade heading for position.
+
+    Args:
+        depth_range: Target depth (m), uniform.
+        start_offset: Horizontal start distance from the target (m), uniform in [0, this].
+        start_depth_offset: Start depth minus target depth (m), uniform in +/- this.
+        start_heading_error: Start heading minus target heading (rad), uniform in +/- this.
+        position_tolerance: Distance scale of the reward (m).
+        heading_tolerance: Heading error scale of the reward (rad).
+        heading_weight: Weight of the heading score relative to the position score.
+        lost_distance: Distance (m) at which the episode fails.
+        success_rms_distance: Episode success needs an RMS distance below this (m).
+    """
+
+    name = "station_keeping"
+    observation_spec = (
+        ObservationSpec("target_x_body", "target position ahead (body x)", "m / 10", _CLIP),
+        ObservationSpec("target_y_body", "target position to starboard (body y)", "m / 10", _CLIP),
+        ObservationSpec("target_depth_error", "target depth minus depth", "m / 5", _CLIP),
+        ObservationSpec("heading_error_sin", "sine of target heading minus heading", "-", 1.0),
+        ObservationSpec("heading_error_cos", "cosine of target heading minus heading", "-", 1.0),
+        ObservationSpec("target_distance", "3-D distance to the target", "m / 10", _CLIP),
+    )
+    error_names = ("distance", "heading")
+    success_terminates = False
+
+    def __init__(self, depth_range: Sequence[float] = (5.0, 20.0), start_offset: float = 3.0,
+                 start_depth_offset: float = 1.0, start_heading_error: float = 0.5,
+                 position_tolerance: float = 1.0, heading_tolerance: float = 0.3, heading_weight: float = 0.25,
+                 lost_distance: float = 25.0, success_rms_distance: float = 2.0) -> None:
+        owner = "StationKeeping"
+        self.depth_range = check_range(owner, "depth_range", depth_range, minimum=0.0)
+        check_positive(owner, position_tolerance=position_tolerance, heading_tolerance=heading_tolerance,
+                       lost_distance=lost_distance, success_rms_distance=success_rms_distance)
+        for key, value in (("start_offset", start_offset), ("start_depth_offset", start_depth_offset),
+                           ("start_heading_error", start_heading_error), ("heading_weight", heading_weight)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{owner}: {key} must be a non-negative number, got {value!r}")
+        self.start_offset, self.start_depth_offset = float(start_offset), float(start_depth_offset)
+        self.start_heading_error, self.heading_weight = float(start_heading_error), float(heading_weight)
+        self.position_tolerance, self.heading_tolerance = float(position_tolerance), float(heading_tolerance)
+        self.lost_distance, self.success_rms_distance = float(lost_distance), float(success_rms_distance)
+
+    def sample(self, rng: np.random.Generator) -> tuple[tuple[float, ...], dict[str, Any]]:
+        """Target pose, and a start near it, at rest."""
+        zt = float(rng.uniform(*self.depth_range))
+        psi_t = float(rng.uniform(-math.pi, math.pi))
+        radius = float(rng.uniform(0.0, self.start_offset))
+        bearing = float(rng.uniform(-math.pi, math.pi))
+        z0 = zt + float(rng.uniform(-self.start_depth_offset, self.start_depth_offset))
+        psi0 = wrap_angle(psi_t + float(rng.uniform(-self.start_heading_error, self.start_heading_error)))
+        state = (radius * math.cos(bearing), radius * math.sin(bearing), max(z0, 0.5), psi0, 0.0, 0.0, 0.0, 0.0)
+        return state, {"target_x": 0.0, "target_y": 0.0, "target_z": zt, "target_psi": psi_t}
+
+    def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
+                 t: Any) -> TaskStep:
+        """Reward: ``exp(-(d / position_tolerance)^2) + heading_weight exp(-(e_psi / heading_tolerance)^2)``."""
+        dx, dy, dz = ref["target_x"] - s[0], ref["target_y"] - s[1], ref["target_z"] - s[2]
+        distance = ops.sqrt(dx * dx + dy * dy + dz * dz)
+        ex, ey = body_frame_error(ops, dx, dy, s[3])
+        e_psi = wrap_angle(ref["target_psi"] - s[3])
+        reward = ops.exp(-(distance / self.position_tolerance) ** 2) + self.heading_weight * ops.exp(
+            -(e_psi / self.heading_tolerance) ** 2)
+        obs = [
+            ops.clip(ex / 10.0, -_CLIP, _CLIP),
+            ops.clip(ey / 10.0, -_CLIP, _CLIP),
+            ops.clip(dz / 5.0, -_CLIP, _CLIP),
+            ops.sin(e_psi),
+            ops.cos(e_psi),
+            ops.minimum(distance / 10.0, _CLIP),
+        ]
+        return TaskStep(obs, reward, false_like(ops, distance), distance > self.lost_distance, (distance, e_psi), {})
+
+    def episode_success(self, ops: Any, reached: Any, failed: Any, rms_errors: Mapping[str, Any]) -> Any:
+        """Success: no failure and an RMS distance below ``success_rms_distance``."""
+        return (failed == False) & (rms_errors["distance"] < self.success_rms_distance)  # noqa: E712
