@@ -195,6 +195,8 @@ class Simulation:
         self.f_min = tuple(float(v) for v in layout.min_forces)
         pos, neg = layout.wrench_limits
         self.thrust_scales = tuple((-1.0 / lo, 1.0 / hi) for lo, hi in zip(self.f_min, self.f_max))
+        self.sat_min = tuple(lo * (1.0 - _SAT_TOL) for lo in self.f_min)  # "at the limit", within rounding
+        self.sat_max = tuple(hi * (1.0 - _SAT_TOL) for hi in self.f_max)
         self.symmetric_thrust = all(-lo == hi for lo, hi in zip(self.f_min, self.f_max))
         self.tau_pos = tuple(float(v) for v in pos)
         self.tau_neg = tuple(float(v) for v in neg)
@@ -210,6 +212,7 @@ class Simulation:
                 decay.append(0.0)
                 average.append(0.0)
         self.lag_decay, self.lag_average = tuple(decay), tuple(average)
+        self.lag_factors = tuple(zip(average, decay))
 
     def action_to_wrench(self, action: Sequence[float]) -> np.ndarray:
         """The ``tau`` a normalised action requests (before saturation and lag), as an array."""
@@ -262,9 +265,10 @@ class Simulation:
             raw = [a * ops.where(a >= 0.0, hi, -lo) for a, lo, hi in zip(action, f_min, f_max)]
         saturated = False
         forces = []
-        for f, lo, hi in zip(raw, f_min, f_max):
-            saturated = saturated | (f >= hi * (1.0 - _SAT_TOL)) | (f <= lo * (1.0 - _SAT_TOL))
-            forces.append(ops.clip(f, lo, hi))
+        clip = ops.clip
+        for f, lo, hi, sat_lo, sat_hi in zip(raw, f_min, f_max, self.sat_min, self.sat_max):
+            saturated = saturated | (f >= sat_hi) | (f <= sat_lo)
+            forces.append(clip(f, lo, hi))
         return forces, saturated
 
     def observation(self, ops: Any, sim: SimState, task_obs: list[Any], disturbance: Any,
@@ -305,9 +309,13 @@ class Simulation:
         dt = self.dt
         commanded, saturated = self.commanded_forces(ops, action)
         if self.thruster_lag:
-            old = sim.forces
-            delivered = [c + (f - c) * m for f, c, m in zip(old, commanded, self.lag_average)]
-            sim.forces = tuple([c + (f - c) * a for f, c, a in zip(old, commanded, self.lag_decay)])
+            delivered = []
+            after = []
+            for f, c, (mean, decay) in zip(sim.forces, commanded, self.lag_factors):
+                gap = f - c
+                delivered.append(c + gap * mean)
+                after.append(c + gap * decay)
+            sim.forces = tuple(after)
         else:
             delivered = commanded
             sim.forces = tuple(commanded)

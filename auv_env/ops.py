@@ -15,7 +15,17 @@ from typing import Any
 import numpy as np
 
 
-class FloatOps:
+class _Bound:
+    """Copies the class's functions into the instance dict: hot loops then pay a dict lookup, not a descriptor."""
+
+    def __init__(self) -> None:
+        for klass in reversed(type(self).__mro__):
+            for name, value in vars(klass).items():
+                if not name.startswith("_") and isinstance(value, staticmethod):
+                    self.__dict__[name] = value.__func__
+
+
+class FloatOps(_Bound):
     """Operations on Python floats."""
 
     batched = False
@@ -55,7 +65,7 @@ class FloatOps:
         return 0.0
 
 
-class ArrayOps:
+class ArrayOps(_Bound):
     """Operations on ``(N,)`` numpy arrays; ``take`` picks one column per row of ``(N, K)`` tables."""
 
     batched = True
@@ -71,6 +81,7 @@ class ArrayOps:
     where = staticmethod(np.where)
 
     def __init__(self, n: int) -> None:
+        super().__init__()
         self.n = n
         self.rows = np.arange(n)
 

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from auv_env.tasks.base import ObservationSpec, Task, TaskStep, body_frame_error, check_positive, check_range
+from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range
 
 _POS = 20.0  # m, position scale of the observation
 _CLIP = 5.0
@@ -75,7 +75,8 @@ class WaypointTask(Task):
         """Reward: metres of progress towards the goal this step."""
         dx, dy, dz = ref["goal_x"] - s[0], ref["goal_y"] - s[1], ref["goal_z"] - s[2]
         distance = ops.sqrt(dx * dx + dy * dy + dz * dz)
-        ex, ey = body_frame_error(ops, dx, dy, s[3])
+        c, sn = ops.cos(s[3]), ops.sin(s[3])
+        ex, ey = c * dx + sn * dy, c * dy - sn * dx  # body frame
         horizontal = ops.maximum(ops.hypot(ex, ey), 1e-9)
         obs = [
             ops.clip(ex / _POS, -_CLIP, _CLIP),
