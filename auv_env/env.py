@@ -75,7 +75,10 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     * ``nominal_coefficients``: the set before randomisation (what a model-based controller may know);
     * ``reference``: the task reference (goal, path waypoints, reference schedule, target);
     * ``simulation``: the resolved configuration (time step, thruster layout, limits, task);
-    * ``tau``, ``sway_disturbance_value``, ``current_value``: what acted on the plant in the last step.
+    * ``thruster_forces``: the thrust each thruster delivers now (the lag's state; also in the observation);
+    * ``time``: simulated seconds since the reset;
+    * ``tau``, ``sway_disturbance_value``, ``current_value``: what acted on the plant in the last step (for
+      diagnostics and tests; a fair controller does not read the disturbance).
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
@@ -142,6 +145,12 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         """The task reference of the current episode (a copy)."""
         self._require_reset()
         return dict(self._episode.ref)
+
+    @property
+    def thruster_forces(self) -> np.ndarray:
+        """Thrust each thruster delivers now (N), the state of the thruster lag (a copy)."""
+        self._require_reset()
+        return np.array(self._sim_state.forces, dtype=np.float64)
 
     @property
     def time(self) -> float:
@@ -389,7 +398,7 @@ _compose_doc(
     rewards="""Per step, in [0, 1]: ``(exp(-(e_z/0.5)^2) + exp(-(e_psi/0.2)^2) + exp(-(e_u/0.1)^2)) / 3`` with
     errors in m, rad and m/s.""",
     starting="Depth U(5, 20) m, heading U(-pi, pi), surge speed U(0.3, 0.9) m/s (the first reference values).",
-    episode_end="""No success termination; success at the end means no failure, RMS depth error below 1 m and
+    episode_end="""No success termination; success at the end means no failure, RMS depth error below 1.5 m and
     RMS heading error below 0.35 rad.""",
     arguments="``n_segments``, ``segment_duration``, ``blend_time``, ``smooth_probability``, ``depth_range``, "
               "``depth_limits``, ``max_depth_change``, ``max_heading_change``, ``speed_range``, "

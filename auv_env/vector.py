@@ -92,6 +92,18 @@ class AUVVectorEnv(VectorEnv):
         return np.stack(self._sim.state, axis=1)
 
     @property
+    def thruster_forces(self) -> np.ndarray:
+        """Delivered thrust per thruster, ``(N, n_thrusters)`` (a copy)."""
+        self._require_reset()
+        return np.stack([np.broadcast_to(f, (self.num_envs,)) for f in self._sim.forces], axis=1)
+
+    @property
+    def time(self) -> np.ndarray:
+        """Simulated time of each sub-environment (s), a copy."""
+        self._require_reset()
+        return np.array(self._sim.t, dtype=float)
+
+    @property
     def coefficients(self) -> list[CoefficientSet]:
         """Each sub-environment's plant set for its current episode."""
         self._require_reset()

@@ -34,7 +34,8 @@ class DepthHeadingTask(Task):
         depth_tolerance: Depth error scale of the reward (m).
         heading_tolerance: Heading error scale of the reward (rad).
         speed_tolerance: Speed error scale of the reward (m/s).
-        success_rms_depth: Episode success needs an RMS depth error below this (m).
+        success_rms_depth: Episode success needs an RMS depth error below this (m). Depth steps of up to 5 m at
+            the 0.48 m/s the heave thrusters allow already cost about 1 m RMS, hence 1.5 m.
         success_rms_heading: ... and an RMS heading error below this (rad).
     """
 
@@ -55,7 +56,7 @@ class DepthHeadingTask(Task):
                  depth_limits: Sequence[float] = (2.0, 40.0), max_depth_change: float = 5.0,
                  max_heading_change: float = 1.6, speed_range: Sequence[float] = (0.3, 0.9),
                  depth_tolerance: float = 0.5, heading_tolerance: float = 0.2, speed_tolerance: float = 0.1,
-                 success_rms_depth: float = 1.0, success_rms_heading: float = 0.35) -> None:
+                 success_rms_depth: float = 1.5, success_rms_heading: float = 0.35) -> None:
         owner = "DepthHeading"
         if not (isinstance(n_segments, int) and n_segments >= 1):
             raise ValueError(f"{owner}: n_segments must be an integer >= 1, got {n_segments!r}")
