@@ -1,0 +1,154 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from agents.evaluate import evaluate
+from agents.evaluate import main as evaluate_main
+from agents.los_pid import LOSPIDController
+from agents.mpc import MPCController
+
+
+def _episodes(env, controller, seeds):
+    out = []
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        start = True
+        while True:
+            action, _ = controller.predict(obs, episode_start=np.array([start]))
+            start = False
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                out.append(info["episode_metrics"])
+                break
+    return out
+
+
+def test_mpc_prediction_matches_plant_with_its_coefficients():
+    env = gym.make("auv_env/Waypoint-v0", disturbance=None, perturbation=0.3)
+    env.reset(seed=4)
+    plant = env.unwrapped.coefficients
+    mpc = MPCController(env, coefficients=plant, smooth_abs=1e-9, jit=False)
+    rng = np.random.default_rng(0)
+    for _ in range(15):
+        x = np.concatenate([env.unwrapped.state, env.unwrapped.thruster_forces])
+        u = rng.uniform(-0.45, 0.45, 3)  # inside the thrust polytope (|a_X| + |a_N| <= 1)
+        predicted = np.asarray(mpc.nmpc.F(x, u, np.zeros(2))).ravel()
+        env.step(u)
+        actual = np.concatenate([env.unwrapped.state, env.unwrapped.thruster_forces])
+        np.testing.assert_allclose(predicted, actual, rtol=1e-7, atol=1e-7)
+
+
+def test_mpc_waypoint_success_on_twenty_seeds():
+    env = gym.make("auv_env/Waypoint-v0")
+    mpc = MPCController(env)
+    metrics = _episodes(env, mpc, range(100, 120))
+    assert np.mean([m["success"] for m in metrics]) >= 0.95
+    assert mpc.stats["failures"] == 0
+    assert mpc.solve_time_summary()["median"] < 0.05  # generous: a regression guard, not the speed goal
+
+
+def test_mpc_depth_heading_tracking_bounds():
+    env = gym.make("auv_env/DepthHeading-v0")
+    metrics = _episodes(env, MPCController(env), range(5))
+    assert np.mean([m["rms_depth"] for m in metrics]) < 0.8  # m (step changes of up to 5 m every 20 s)
+    assert np.mean([m["rms_heading"] for m in metrics]) < 0.15  # rad
+    assert np.mean([m["rms_speed"] for m in metrics]) < 0.1  # m/s
+    assert all(m["success"] for m in metrics)
+
+
+@pytest.mark.parametrize("env_id", ["auv_env/PathFollowing-v0", "auv_env/StationKeeping-v0"])
+def test_mpc_runs_every_task(env_id):
+    env = gym.make(env_id)
+    mpc = MPCController(env)
+    metrics = _episodes(env, mpc, range(2))
+    assert not any(m["failed"] for m in metrics)
+    if env_id.endswith("PathFollowing-v0"):
+        assert all(m["success"] for m in metrics) and np.mean([m["rms_cross_track"] for m in metrics]) < 1.5
+
+
+def test_pid_reaches_waypoints_and_follows_paths():
+    env = gym.make("auv_env/Waypoint-v0")
+    assert all(m["success"] for m in _episodes(env, LOSPIDController(env), range(10)))
+    for kwargs in ({}, {"path": "lawnmower"}):
+        env = gym.make("auv_env/PathFollowing-v0", **kwargs)
+        metrics = _episodes(env, LOSPIDController(env), range(6))
+        assert all(m["success"] for m in metrics)
+        assert np.mean([m["rms_cross_track"] for m in metrics]) < 1.0  # m
+        assert np.mean([m["rms_vertical"] for m in metrics]) < 0.5  # m
+
+
+def test_pid_depth_heading_and_station_keeping():
+    env = gym.make("auv_env/DepthHeading-v0")
+    metrics = _episodes(env, LOSPIDController(env), range(4))
+    assert np.mean([m["rms_depth"] for m in metrics]) < 1.5 and np.mean([m["rms_heading"] for m in metrics]) < 0.3
+    env = gym.make("auv_env/StationKeeping-v0")
+    metrics = _episodes(env, LOSPIDController(env), range(4))
+    assert not any(m["failed"] for m in metrics) and np.mean([m["rms_distance"] for m in metrics]) < 3.0
+
+
+def test_injected_solver_failures_are_reported_not_raised():
+    env = gym.make("auv_env/Waypoint-v0")
+    mpc = MPCController(env, depth_bounds=(-3.0, -2.0), jit=False)  # above the surface: infeasible from any start
+    metrics = _episodes(env, mpc, [0])
+    assert mpc.stats["failures"] > 0 and mpc.stats["fallback_safe"] > 0
+    assert metrics[0]["duration"] > 0
+    env = gym.make("auv_env/Waypoint-v0", time_limit=15)
+    ipopt = MPCController(env, solver="ipopt", max_iter=0)
+    _episodes(env, ipopt, [0])
+    assert ipopt.stats["failures"] == ipopt.stats["solves"] > 0
+
+
+def test_ipopt_reference_route_solves():
+    env = gym.make("auv_env/Waypoint-v0")
+    mpc = MPCController(env, solver="ipopt")
+    metrics = _episodes(env, mpc, [1])
+    assert metrics[0]["success"] and mpc.stats["failures"] <= 2
+
+
+def test_evaluate_policy_works_unchanged():
+    env = gym.make("auv_env/Waypoint-v0")
+    for controller in (LOSPIDController(env), MPCController(env)):
+        mean, std = evaluate_policy(controller, env, n_eval_episodes=2, deterministic=True)
+        assert np.isfinite(mean) and mean > 0
+    venv = DummyVecEnv([lambda: gym.make("auv_env/Waypoint-v0") for _ in range(2)])
+    mean, _ = evaluate_policy(LOSPIDController(venv), venv, n_eval_episodes=4)
+    assert mean > 0
+
+
+def test_controllers_drive_the_native_vector_env():
+    venv = gym.make_vec("auv_env/DepthHeading-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    obs, _ = venv.reset(seed=0)
+    for controller in (LOSPIDController(venv), MPCController(venv)):
+        for _ in range(5):
+            actions, _ = controller.predict(obs)
+            assert actions.shape == (3, 3) and actions.dtype == np.float32
+            obs, *_ = venv.step(actions)
+
+
+def test_offset_free_estimate_converges_to_a_constant_disturbance():
+    env = gym.make("auv_env/StationKeeping-v0", current=None, disturbance={"kind": "constant", "low": 4.0,
+                                                                            "high": 4.0})
+    mpc = MPCController(env, offset_free=True)
+    obs, _ = env.reset(seed=0)
+    for _ in range(120):
+        action, _ = mpc.predict(obs)
+        obs, *_ = env.step(action)
+    assert mpc._memory[0]["dist"][1] == pytest.approx(4.0, rel=0.2)
+
+
+def test_thrusters_action_mode():
+    env = gym.make("auv_env/Waypoint-v0", action_mode="thrusters")
+    for controller in (LOSPIDController(env), MPCController(env)):
+        metrics = _episodes(env, controller, [3])
+        assert metrics[0]["success"]
+
+
+def test_evaluate_script(tmp_path, capsys):
+    assert evaluate_main(["--controller", "pid", "--env", "auv_env/Waypoint-v0", "--episodes", "2",
+                          "--csv", str(tmp_path / "e.csv"), "--plot", str(tmp_path / "e.png")]) == 0
+    out = capsys.readouterr().out
+    assert "success" in out and (tmp_path / "e.csv").exists() and (tmp_path / "e.png").exists()
+    result = evaluate("mpc", "auv_env/Waypoint-v0", episodes=2, perturbation=0.2)
+    assert "solve_times" in result and result["success_rate"] >= 0.5
