@@ -57,6 +57,9 @@ class AUVVectorEnv(VectorEnv):
         mode = AutoresetMode(autoreset_mode)
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(f"autoreset_mode must be NextStep or SameStep, got {mode.value!r}")
+        time_limit = kwargs.pop("time_limit", None)  # the single env's name for the same limit
+        if time_limit is not None:
+            max_episode_steps = time_limit
         # One single env, never stepped, resolves and validates the configuration exactly as gymnasium.make would.
         self._template = self.single_env_class(time_limit=max_episode_steps, render_mode=render_mode, **kwargs)
         self.simulation: Simulation = self._template.simulation

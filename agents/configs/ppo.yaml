@@ -1,0 +1,31 @@
+# PPO hyperparameters keyed by environment id, with a default entry (the RL Zoo's convention).
+# Keys: SB3 PPO constructor arguments, plus n_timesteps, n_envs, normalize, env_kwargs, eval_freq, eval_episodes.
+# Learning rates may be schedules: "lin_3e-4" decays linearly to 0.
+default:
+  n_timesteps: 300000
+  n_envs: 16
+  policy: MlpPolicy
+  n_steps: 256
+  batch_size: 512
+  n_epochs: 10
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  normalize: true
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -0.5}
+  eval_freq: 20000
+  eval_episodes: 20
+  env_kwargs: {perturbation: 0.2}
+auv_env/Waypoint-v0: {}
+auv_env/PathFollowing-v0:
+  n_timesteps: 1000000
+auv_env/DepthHeading-v0:
+  n_timesteps: 1000000
+  gamma: 0.98
+auv_env/StationKeeping-v0:
+  n_timesteps: 1000000
+  gamma: 0.98
