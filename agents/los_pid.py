@@ -22,7 +22,9 @@ PID loops, tuned once on the *nominal* coefficients:
   rest (a set without linear sway damping, ``Y_v = 0``, keeps a zero eigenvalue and only needs no unstable
   one); for ``hong2022`` that is 2.75 rad/s;
 * depth: PID placed for ``m33 z'' - Z_w z' = tau_Z`` at ``omega_depth`` with ``zeta``, buoyancy feedforward;
-* surge: PI on ``u`` with the steady damping ``-(X_u u_d + X_uu |u_d| u_d)`` as feedforward. Derivative action acts on the measured rate (no kick on reference steps); integrators use
+* surge: PI on ``u`` with the steady damping ``-(X_u u_d + X_uu |u_d| u_d)`` as feedforward.
+
+Derivative action acts on the measured rate (no kick on reference steps); integrators use
 conditional integration (no integration while the output saturates in the error's direction) and a clamp
 (anti-windup). The yaw moment has priority over surge in the shared horizontal thrusters.
 """
@@ -128,7 +130,7 @@ class LOSPIDController(Controller):
     # -- guidance --------------------------------------------------------------------------------------
     def guidance(self, index: int, view: PlantView) -> tuple[float, float, float]:
         """Desired heading (rad), depth (m) and surge speed (m/s)."""
-        x, y, z, psi = view.state()[:4]
+        x, y, _, psi = view.state()[:4]
         ref = view.reference()
         task = self.simulation.task.name
         if task == "waypoint":

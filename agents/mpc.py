@@ -132,7 +132,8 @@ class NMPC:
             raise ValueError(f"NMPC has no cost for task {self.task!r}")
         unknown = sorted(set(config.weights) - set(DEFAULT_WEIGHTS[self.task]))
         if unknown:
-            raise ValueError(f"unknown weight(s) {unknown} for task {self.task}; known: {sorted(DEFAULT_WEIGHTS[self.task])}")
+            known = sorted(DEFAULT_WEIGHTS[self.task])
+            raise ValueError(f"unknown weight(s) {unknown} for task {self.task}; known: {known}")
         self.weights = {**DEFAULT_WEIGHTS[self.task], **config.weights}
         self.N = config.horizon
         self.dt = config.step or simulation.dt
@@ -346,10 +347,11 @@ class NMPC:
 
     def _solve_gauss_newton(self, p: np.ndarray, warm: dict[str, np.ndarray] | None) -> tuple[dict, bool, int]:
         U = np.zeros(self.N * self.nu) if warm is None else warm["U"].copy()
-        iterations = self.config.max_iter if (warm is None or self.config.solver == "gn") else self.config.rti_iterations
+        cold = warm is None or self.config.solver == "gn"
+        iterations = self.config.max_iter if cold else self.config.rti_iterations
         ok = True
         it = 0
-        for it in range(iterations):
+        for it in range(iterations):  # noqa: B007 - the count is returned
             step = self.gn_step(U, p)[0].full().ravel()
             if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 2.0 + 1e-9:
                 ok = False  # an infeasible or failed QP returns no usable step

@@ -249,8 +249,10 @@ class NormalizedPolicy:
 
 
 def load_policy(path: str | os.PathLike[str], env: Any = None, which: str = "best") -> NormalizedPolicy:
-    """A trained policy from a run folder (``which`` = best or final) or a ``.zip`` model (with a
-    ``vecnormalize.pkl`` beside it if there is one)."""
+    """A trained policy from a run folder (``which`` = best or final) or a ``.zip`` model.
+
+    A ``vecnormalize.pkl`` in the folder (or beside the model) is loaded, frozen, and applied to observations.
+    """
     import pickle
 
     path = Path(path)
@@ -444,7 +446,7 @@ def train(algo: str = "ppo", env_id: str = "auv_env/Waypoint-v0", *, config_file
                          "numpy": np.__version__}}
     previous = json.loads((folder / "meta.json").read_text()) if resume and (folder / "meta.json").exists() else None
     if previous:
-        meta["history"] = previous.get("history", []) + [{k: previous[k] for k in ("timesteps", "command")}]
+        meta["history"] = [*previous.get("history", []), {k: previous[k] for k in ("timesteps", "command")}]
     (folder / "meta.json").write_text(json.dumps(meta, indent=2))
     print(f"\nrun folder: {folder}\ntrained {model.num_timesteps} steps in {learn_time:.0f} s "
           f"({meta['fps']:.0f} steps/s)\n\nevaluation on {rows[0]['episodes']} fixed seeds ({env_id}):\n"

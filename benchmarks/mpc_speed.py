@@ -60,7 +60,8 @@ def main() -> None:
     parser.add_argument("--json")
     args = parser.parse_args()
     results: dict = {}
-    print("| task | N | solver | median ms | p90 ms | max ms | success | closed-loop cost | vs IPOPT time | vs IPOPT cost |")
+    print("| task | N | solver | median ms | p90 ms | max ms | success | closed-loop cost | vs IPOPT time "
+          "| vs IPOPT cost |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for env_id, steps in TASKS.items():
         for horizon in args.horizons:

@@ -27,7 +27,7 @@ def _train(tmp_path, algo, env_id, steps, **kw):
 @pytest.mark.parametrize("env_id", IDS)
 def test_ppo_smoke_every_env(tmp_path, env_id):
     folder = _train(tmp_path, "ppo", env_id, 128)
-    for name in ARTEFACTS + ["vecnormalize.pkl"]:
+    for name in [*ARTEFACTS, "vecnormalize.pkl"]:
         assert (folder / name).exists(), name
     meta = json.loads((folder / "meta.json").read_text())
     assert meta["seed"] == 3 and meta["timesteps"] >= 128 and "git_revision" in meta
