@@ -23,18 +23,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from auv_env.ops import TWO_PI
+from auv_env.validation import check_positive, check_range
 
 
 def ou_step(mean: Any, x: Any, std: float, time_constant: float, dt: float, noise: Any) -> Any:
     """One exact step of a stationary OU process (see the module docstring)."""
     a = math.exp(-dt / time_constant)
     return mean + (x - mean) * a + std * math.sqrt(1.0 - a * a) * noise
-
-
-def _check_positive(owner: str, **values: float) -> None:
-    for key, value in values.items():
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{owner}: {key} must be a positive number, got {value!r}")
 
 
 def _check_finite(owner: str, **values: float) -> None:
@@ -112,7 +107,7 @@ class SinusoidDisturbance(Process):
 
     def __post_init__(self) -> None:
         _check_finite("sinusoid disturbance", amplitude=self.amplitude)
-        _check_positive("sinusoid disturbance", period=self.period)
+        check_positive("sinusoid disturbance", period=self.period)
 
     def reset(self, rng: np.random.Generator) -> tuple[float, ...]:
         """Draw the episode's phase."""
@@ -135,7 +130,7 @@ class OUDisturbance(Process):
     n_noise: ClassVar[int] = 1
 
     def __post_init__(self) -> None:
-        _check_positive("ou disturbance", std=self.std, correlation_time=self.correlation_time)
+        check_positive("ou disturbance", std=self.std, correlation_time=self.correlation_time)
         _check_finite("ou disturbance", mean=self.mean)
 
     def reset(self, rng: np.random.Generator) -> tuple[float, ...]:
@@ -179,8 +174,8 @@ class ConstantCurrent(Process):
     state_dim: ClassVar[int] = 2
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speed", _pair("constant current", "speed", self.speed, minimum=0.0))
-        object.__setattr__(self, "direction", _pair("constant current", "direction", self.direction))
+        object.__setattr__(self, "speed", check_range("constant current", "speed", self.speed, minimum=0.0))
+        object.__setattr__(self, "direction", check_range("constant current", "direction", self.direction))
 
     def reset(self, rng: np.random.Generator) -> tuple[float, ...]:
         """Draw speed and direction."""
@@ -215,9 +210,9 @@ class GaussMarkovCurrent(Process):
     def __post_init__(self) -> None:
         name = "gauss_markov current"
         _check_finite(name, mean_speed=self.mean_speed)
-        _check_positive(name, speed_std=self.speed_std, speed_time_constant=self.speed_time_constant,
+        check_positive(name, speed_std=self.speed_std, speed_time_constant=self.speed_time_constant,
                         direction_std=self.direction_std, direction_time_constant=self.direction_time_constant)
-        bounds = _pair(name, "speed_bounds", self.speed_bounds, minimum=0.0)
+        bounds = check_range(name, "speed_bounds", self.speed_bounds, minimum=0.0)
         if not bounds[0] <= self.mean_speed <= bounds[1]:
             raise ValueError(f"{name}: mean_speed {self.mean_speed} lies outside speed_bounds {bounds}")
         object.__setattr__(self, "speed_bounds", bounds)
@@ -240,18 +235,6 @@ class GaussMarkovCurrent(Process):
         """Current (V_N, V_E, V_D) in m/s."""
         direction = state[2] + state[1]
         return (state[0] * ops.cos(direction), state[0] * ops.sin(direction), 0.0)
-
-
-def _pair(owner: str, key: str, value: Any, minimum: float | None = None) -> tuple[float, float]:
-    try:
-        low, high = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{owner}: {key} must be a (low, high) pair, got {value!r}") from None
-    if not (math.isfinite(low) and math.isfinite(high)) or low > high:
-        raise ValueError(f"{owner}: {key} must be finite with low <= high, got {value!r}")
-    if minimum is not None and low < minimum:
-        raise ValueError(f"{owner}: {key} must be >= {minimum}, got {value!r}")
-    return (low, high)
 
 
 SWAY_DISTURBANCES: Mapping[str, type[Process]] = {

@@ -10,9 +10,9 @@ import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from agents.evaluate import evaluate  # noqa: E402
+from agents.evaluate import evaluate
 
 
 def main() -> None:
@@ -30,9 +30,9 @@ def main() -> None:
             r = evaluate("mpc", "auv_env/StationKeeping-v0", args.episodes, 10_000, None, kwargs,
                          {"offset_free": offset_free})
             rows = r["rows"]
-            print(f"| {name} | {offset_free} | {r['success_rate']:.0%} | "
-                  f"{np.mean([x['rms_distance'] for x in rows]):.2f} | {np.mean([x['rms_heading'] for x in rows]):.2f} |",
-                  flush=True)
+            distance = np.mean([x["rms_distance"] for x in rows])
+            heading = np.mean([x["rms_heading"] for x in rows])
+            print(f"| {name} | {offset_free} | {r['success_rate']:.0%} | {distance:.2f} | {heading:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -13,8 +13,8 @@ import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from agents.evaluate import evaluate  # noqa: E402
-from agents.training import run_environment  # noqa: E402
+from agents.evaluate import evaluate
+from agents.training import run_environment
 
 
 def main() -> None:

@@ -15,12 +15,13 @@ a dict of floats/ints carried from step to step.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
+
+from auv_env.validation import check_positive, check_range  # noqa: F401 - re-exported for the tasks
 
 
 class TaskStep(NamedTuple):
@@ -87,26 +88,6 @@ class Task:
     def describe(self) -> dict[str, Any]:
         """The task's parameters as a plain dict."""
         return {k: v for k, v in vars(self).items() if not k.startswith("_")}
-
-
-def check_range(owner: str, key: str, value: Any, minimum: float | None = None) -> tuple[float, float]:
-    """Validate a ``(low, high)`` pair, naming the owner and key in errors."""
-    try:
-        low, high = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{owner}: {key} must be a (low, high) pair, got {value!r}") from None
-    if not (math.isfinite(low) and math.isfinite(high) and low <= high):
-        raise ValueError(f"{owner}: {key} must be finite with low <= high, got {value!r}")
-    if minimum is not None and low < minimum:
-        raise ValueError(f"{owner}: {key} must be >= {minimum}, got {value!r}")
-    return (low, high)
-
-
-def check_positive(owner: str, **values: Any) -> None:
-    """Validate positive finite numbers, naming the owner and key in errors."""
-    for key, value in values.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{owner}: {key} must be a positive number, got {value!r}")
 
 
 def false_like(ops: Any, like: Any) -> Any:
