@@ -7,7 +7,8 @@
     coefficients.toml      the nominal coefficient set the env was built on
     randomization.json     the randomisation spec actually used (or null)
     model_final.zip        last model;  best_model.zip: best on the fixed evaluation seeds
-    vecnormalize.pkl       VecNormalize statistics (when normalisation is on)
+    vecnormalize.pkl       VecNormalize statistics of the last model (when normalisation is on)
+    vecnormalize_best.pkl  ... and those in force when the best model was evaluated (they belong together)
     checkpoints/           periodic model (+ normaliser) checkpoints, for --resume
     tensorboard/           TensorBoard logs
     evaluations.npz        EvalCallback history;  learning_curve.png
@@ -259,9 +260,10 @@ def load_policy(path: str | os.PathLike[str], env: Any = None, which: str = "bes
     if path.is_dir():
         config = yaml.safe_load((path / "config.yaml").read_text())
         algo = config["algorithm"]
-        model_path = path / ("best_model.zip" if which == "best" and (path / "best_model.zip").exists()
-                             else "model_final.zip")
-        norm_path = path / "vecnormalize.pkl"
+        best = which == "best" and (path / "best_model.zip").exists()
+        model_path = path / ("best_model.zip" if best else "model_final.zip")
+        norm_path = path / ("vecnormalize_best.pkl" if best and (path / "vecnormalize_best.pkl").exists()
+                            else "vecnormalize.pkl")
     else:
         if not path.exists():
             raise FileNotFoundError(f"no model at {path}")
@@ -280,6 +282,20 @@ def load_policy(path: str | os.PathLike[str], env: Any = None, which: str = "bes
         normalizer.training = False
         normalizer.norm_reward = False
     return NormalizedPolicy(model, normalizer)
+
+
+def _normalizer_saver(folder: Path) -> Any:
+    """An EvalCallback ``callback_on_new_best`` that saves the normaliser statistics with the best model."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class SaveBestNormalizer(BaseCallback):
+        def _on_step(self) -> bool:
+            normalizer = self.model.get_vec_normalize_env()
+            if normalizer is not None:
+                normalizer.save(str(folder / "vecnormalize_best.pkl"))
+            return True
+
+    return SaveBestNormalizer()
 
 
 def plot_learning_curve(run_dir: Path) -> Path | None:
@@ -413,7 +429,8 @@ def train(algo: str = "ppo", env_id: str = "auv_env/Waypoint-v0", *, config_file
     every = min(config.get("eval_freq", 10_000), config["n_timesteps"])  # at least one evaluation per run
     eval_cb = EvalCallback(eval_env, n_eval_episodes=config.get("eval_episodes", 10),
                            eval_freq=max(every // n, 1), best_model_save_path=str(folder),
-                           log_path=str(folder), deterministic=True, verbose=0)
+                           log_path=str(folder), deterministic=True, verbose=0,
+                           callback_on_new_best=_normalizer_saver(folder))
     checkpoint_cb = CheckpointCallback(save_freq=max(every // n, 1),
                                        save_path=str(folder / "checkpoints"), name_prefix="model",
                                        save_vecnormalize=bool(config.get("normalize")))
@@ -427,6 +444,8 @@ def train(algo: str = "ppo", env_id: str = "auv_env/Waypoint-v0", *, config_file
         venv.save(str(folder / "vecnormalize.pkl"))
     if not (folder / "best_model.zip").exists():
         model.save(folder / "best_model.zip")
+        if config.get("normalize"):
+            venv.save(str(folder / "vecnormalize_best.pkl"))
     plot_learning_curve(folder)
     rows = compare(folder, env_id, env_kwargs, config.get("eval_episodes", 10), baselines)
     (folder / "evaluation.json").write_text(json.dumps(rows, indent=2))

@@ -27,7 +27,7 @@ def _train(tmp_path, algo, env_id, steps, **kw):
 @pytest.mark.parametrize("env_id", IDS)
 def test_ppo_smoke_every_env(tmp_path, env_id):
     folder = _train(tmp_path, "ppo", env_id, 128)
-    for name in [*ARTEFACTS, "vecnormalize.pkl"]:
+    for name in [*ARTEFACTS, "vecnormalize.pkl", "vecnormalize_best.pkl"]:
         assert (folder / name).exists(), name
     meta = json.loads((folder / "meta.json").read_text())
     assert meta["seed"] == 3 and meta["timesteps"] >= 128 and "git_revision" in meta
@@ -47,6 +47,18 @@ def test_off_policy_smoke_every_env(tmp_path, algo, env_id):
     for name in ARTEFACTS:
         assert (folder / name).exists(), name
     assert load_policy(folder / "model_final.zip").model.num_timesteps >= 96
+
+
+def test_best_model_is_paired_with_its_normalizer(tmp_path):
+    import pickle
+
+    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v0", 256)
+    with (folder / "vecnormalize_best.pkl").open("rb") as handle:
+        best = pickle.load(handle)
+    policy = load_policy(folder, which="best")
+    np.testing.assert_array_equal(policy.normalizer.obs_rms.mean, best.obs_rms.mean)
+    final = load_policy(folder, which="final")
+    assert not np.array_equal(final.normalizer.obs_rms.mean, best.obs_rms.mean)  # stats moved on after the best
 
 
 def test_resume_continues_the_timestep_counter(tmp_path):
