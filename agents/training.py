@@ -228,8 +228,9 @@ def git_revision() -> str | None:
 
 
 def run_environment(run_dir: str | os.PathLike[str]) -> tuple[str, dict[str, Any]]:
-    """The env id and keyword arguments a run was trained on."""
-    config = yaml.safe_load((Path(run_dir) / "config.yaml").read_text())
+    """The env id and keyword arguments a run (folder, or a model file inside it) was trained on."""
+    folder = Path(run_dir) if Path(run_dir).is_dir() else Path(run_dir).parent
+    config = yaml.safe_load((folder / "config.yaml").read_text())
     return config["env_id"], dict(config["hyperparameters"].get("env_kwargs", {}))
 
 
