@@ -98,7 +98,7 @@ class MPCConfig:
     smooth_abs: float = 1e-3
     weights: dict[str, float] = field(default_factory=dict)
     max_iter: int = 100
-    rti_iterations: int = 2
+    rti_iterations: int = 4
     jit: bool = True
     max_solve_time: float | None = None
     depth_bounds: tuple[float, float] | None = None
