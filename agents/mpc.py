@@ -228,6 +228,9 @@ class NMPC:
         N, nx, nu, nr = self.N, self.nx, self.nu, self.n_ref
         F = self.step_function()
         self.F = F
+        if self.config.solver != "ipopt":
+            self._build_gauss_newton()
+            return
         X = [ca.SX.sym(f"x{k}", nx) for k in range(N + 1)]
         U = [ca.SX.sym(f"u{k}", nu) for k in range(N)]
         x_init = ca.SX.sym("x_init", nx)
@@ -237,7 +240,7 @@ class NMPC:
         pinv_scaled = self.sim.layout.pseudo_inverse * self.sim.layout.wrench_limits[0][None, :]
         f_min, f_max = self.sim.layout.min_forces, self.sim.layout.max_forces
         w = []
-        g, lbg, ubg, equality = [], [], [], []
+        g, lbg, ubg = [], [], []
         lbw, ubw = [], []
         state_lb = [-ca.inf] * nx
         state_ub = [ca.inf] * nx
@@ -249,7 +252,6 @@ class NMPC:
         g.append(X[0] - x_init)
         lbg += [0.0] * nx
         ubg += [0.0] * nx
-        equality += [True] * nx
         for k in range(N):
             w += [X[k], U[k]]
             lbw += (state_lb if k > 0 else [-ca.inf] * nx) + [-1.0] * nu
@@ -257,11 +259,9 @@ class NMPC:
             g.append(X[k + 1] - F(X[k], U[k], dist))
             lbg += [0.0] * nx
             ubg += [0.0] * nx
-            equality += [True] * nx
             g.append(ca.mtimes(ca.DM(pinv_scaled), U[k]))  # thrust polytope
             lbg += f_min.tolist()
             ubg += f_max.tolist()
-            equality += [False] * self.n_thr
             du = U[k] - (u_prev if k == 0 else U[k - 1])
             cost += ca.sumsqr(self.residuals(X[k], U[k], refs[:, k])) + self.weights["rate"] * ca.sumsqr(du)
         w.append(X[N])
@@ -273,12 +273,9 @@ class NMPC:
         self.n_w = int(nlp["x"].numel())
         self.lbw, self.ubw = np.array(lbw, dtype=float), np.array(ubw, dtype=float)
         self.lbg, self.ubg = np.array(lbg, dtype=float), np.array(ubg, dtype=float)
-        if self.config.solver == "ipopt":
-            self.solver = self._make_solver(nlp, equality)
-        else:
-            self._build_gauss_newton()
+        self.solver = self._make_solver(nlp)
 
-    def _make_solver(self, nlp: dict, equality: list[bool]) -> ca.Function:
+    def _make_solver(self, nlp: dict) -> ca.Function:
         cfg = self.config
         opts: dict[str, Any] = {"print_time": False, "ipopt": {
             "print_level": 0, "sb": "yes", "max_iter": cfg.max_iter, "tol": 1e-6, "warm_start_init_point": "yes",

@@ -202,10 +202,6 @@ class ThrusterLayout:
         """Boolean mask (..., n) of thrusters at a limit."""
         return (forces >= self.max_forces - tol) | (forces <= self.min_forces + tol)
 
-    def polytope(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(B, f_min, f_max)`` for constraints of the form ``tau = B f, f_min <= f <= f_max``."""
-        return self.allocation_matrix, self.min_forces, self.max_forces
-
 
 def layout_from_config(spec: Sequence[dict] | ThrusterLayout | None) -> ThrusterLayout:
     """A layout from ``None`` (the default), a layout, or a list of :class:`Thruster` keyword dicts."""
