@@ -48,7 +48,7 @@ class PathFollowingTask(Task):
         ObservationSpec("path_remaining", "fraction of the path length still to cover", "-", 1.0),
     )
     error_names = ("cross_track", "vertical")
-    table_keys = ("wx", "wy", "wz", "cum")
+    table_keys = ("wx", "wy", "wz", "cum", "seg_length", "seg_course", "seg_turn")
 
     def __init__(self, path: str = "random", n_waypoints: int = 4, segment_length: Sequence[float] = (15.0, 25.0),
                  max_turn: float = 1.3, max_depth_change: float = 3.0, depth_limits: Sequence[float] = (2.0, 40.0),
@@ -115,7 +115,13 @@ class PathFollowingTask(Task):
         offset = float(rng.uniform(-self.start_offset, self.start_offset))
         psi0 = wrap_angle(first_course + float(rng.uniform(-self.start_heading_error, self.start_heading_error)))
         x0, y0 = -offset * math.sin(first_course), offset * math.cos(first_course)
-        ref = {"wx": tuple(xs), "wy": tuple(ys), "wz": tuple(zs), "cum": tuple(cum), "total_length": cum[-1]}
+        # per-segment geometry, computed once per episode (padded to the table length with the last segment)
+        lengths = [math.hypot(xs[k + 1] - xs[k], ys[k + 1] - ys[k]) for k in range(self.n_waypoints - 1)]
+        courses = [math.atan2(ys[k + 1] - ys[k], xs[k + 1] - xs[k]) for k in range(self.n_waypoints - 1)]
+        turns = [courses[k + 1] - courses[k] for k in range(self.n_waypoints - 2)] + [0.0]
+        ref = {"wx": tuple(xs), "wy": tuple(ys), "wz": tuple(zs), "cum": tuple(cum), "total_length": cum[-1],
+               "seg_length": tuple(lengths + lengths[-1:]), "seg_course": tuple(courses + courses[-1:]),
+               "seg_turn": tuple(turns + [0.0])}
         return (x0, y0, z0, psi0, 0.3, 0.0, 0.0, 0.0), ref
 
     def init_progress(self, ref: Mapping[str, Any], state: Sequence[float]) -> dict[str, Any]:
@@ -131,21 +137,18 @@ class PathFollowingTask(Task):
         k = prog["segment"]
         last = self.n_waypoints - 2
         ax, ay, az = ops.take(ref["wx"], k), ops.take(ref["wy"], k), ops.take(ref["wz"], k)
-        tx, ty = ops.take(ref["wx"], k + 1) - ax, ops.take(ref["wy"], k + 1) - ay
+        length = ops.take(ref["seg_length"], k)
+        course = ops.take(ref["seg_course"], k)
+        tx, ty = ops.cos(course), ops.sin(course)  # unit direction of the segment
         tz = ops.take(ref["wz"], k + 1) - az
-        length = ops.hypot(tx, ty)
         rx, ry = s[0] - ax, s[1] - ay
-        along = (rx * tx + ry * ty) / length
-        cross = (ry * tx - rx * ty) / length
+        along = rx * tx + ry * ty
+        cross = ry * tx - rx * ty
         fraction = ops.clip(along / length, 0.0, 1.0)
         vertical = s[2] - (az + fraction * tz)
-        course = ops.atan2(ty, tx)
         course_error = course - s[3]
-        k2 = ops.minimum(k + 2, self.n_waypoints - 1)
-        nx = ops.take(ref["wx"], k2) - ops.take(ref["wx"], k + 1)
-        ny = ops.take(ref["wy"], k2) - ops.take(ref["wy"], k + 1)
         has_next = k < last
-        turn = ops.where(has_next, ops.atan2(ny, nx) - course, 0.0)
+        turn = ops.take(ref["seg_turn"], k)
         arc = ops.take(ref["cum"], k) + ops.clip(along, 0.0, length)
         passed_end = along >= length
         success = passed_end & (k == last)
