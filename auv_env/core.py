@@ -214,13 +214,6 @@ class Simulation:
         self.lag_decay, self.lag_average = tuple(decay), tuple(average)
         self.lag_factors = tuple(zip(average, decay))
 
-    def action_to_wrench(self, action: Sequence[float]) -> np.ndarray:
-        """The ``tau`` a normalised action requests (before saturation and lag), as an array."""
-        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        if self.action_mode == "wrench":
-            return np.where(a >= 0, a * np.array(self.tau_pos), a * np.array(self.tau_neg))
-        return self.layout.wrench(self.layout.forces_from_commands(a))
-
     def wrench_to_action(self, tau: Sequence[float]) -> np.ndarray:
         """The normalised wrench-mode action that requests ``tau`` (clipped to [-1, 1])."""
         t = np.asarray(tau, dtype=float)

@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from coefficients.io import read_toml
+from coefficients.io import check_keys, read_toml
 from coefficients.schema import CoefficientError
 
 AXES = ("x", "y", "z")
@@ -191,15 +191,6 @@ def _entries(data: Mapping[str, Any], key: str, origin: str) -> list[Mapping[str
     return entries
 
 
-def _check_keys(entry: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...], where: str) -> None:
-    unknown = sorted(set(entry) - set(required) - set(optional))
-    if unknown:
-        raise CampaignError(f"{where}: unknown key(s) {unknown}; expected {list(required + optional)}")
-    missing = [k for k in required if k not in entry]
-    if missing:
-        raise CampaignError(f"{where}: missing key(s) {missing}")
-
-
 def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
     """Parse and validate a campaign folder.
 
@@ -220,18 +211,18 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
         if not isinstance(data.get(section), Mapping):
             raise CampaignError(f"{origin}: missing [{section}] table")
     vehicle_table = data["vehicle"]
-    _check_keys(vehicle_table, VEHICLE_REQUIRED, VEHICLE_OPTIONAL, f"{origin} [vehicle]")
+    check_keys(vehicle_table, VEHICLE_REQUIRED, VEHICLE_OPTIONAL, f"{origin} [vehicle]", CampaignError)
     vehicle: dict[str, Any] = {"name": str(vehicle_table["name"])}
     for key in VEHICLE_REQUIRED[1:] + tuple(k for k in VEHICLE_OPTIONAL if k in vehicle_table):
         vehicle[key] = _number(vehicle_table[key], f"{origin} [vehicle]", key, positive=key not in ("weight",
                                                                                                       "buoyancy"))
-    _check_keys(data["fluid"], ("density",), (), f"{origin} [fluid]")
+    check_keys(data["fluid"], ("density",), (), f"{origin} [fluid]", CampaignError)
     density = _number(data["fluid"]["density"], f"{origin} [fluid]", "density", positive=True)
     campaign = Campaign(folder, vehicle, density)
 
     for i, entry in enumerate(_entries(data, "towing", origin)):
         where = f"{origin} towing[{i}]"
-        _check_keys(entry, ("axis", "file"), ("direction",), where)
+        check_keys(entry, ("axis", "file"), ("direction",), where, CampaignError)
         if entry["axis"] not in AXES:
             raise CampaignError(f"{where}: unknown axis {entry['axis']!r}; expected one of {list(AXES)}")
         direction = entry.get("direction")
@@ -242,7 +233,7 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
 
     for i, entry in enumerate(_entries(data, "rotating_arm", origin)):
         where = f"{origin} rotating_arm[{i}]"
-        _check_keys(entry, ("file",), (), where)
+        check_keys(entry, ("file",), (), where, CampaignError)
         cols = read_csv(folder / entry["file"], ("radius", "speed", "moment"), where, MIN_POINTS["rotating_arm"])
         if np.any(cols["radius"] <= 0):
             raise CampaignError(f"{where}: {entry['file']}: radii must be > 0")
@@ -250,7 +241,7 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
 
     for i, entry in enumerate(_entries(data, "pmm", origin)):
         where = f"{origin} pmm[{i}]"
-        _check_keys(entry, ("mode", "amplitude", "frequency", "speed", "file"), (), where)
+        check_keys(entry, ("mode", "amplitude", "frequency", "speed", "file"), (), where, CampaignError)
         if entry["mode"] not in PMM_MODES:
             raise CampaignError(f"{where}: unknown mode {entry['mode']!r}; expected one of {list(PMM_MODES)}")
         amplitude = _number(entry["amplitude"], where, "amplitude", positive=True)

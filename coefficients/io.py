@@ -53,26 +53,27 @@ def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise CoefficientError(f"{path}: malformed TOML: {exc}") from None
 
 
+def check_keys(entry: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...], where: str,
+               error: type[CoefficientError] = CoefficientError) -> None:
+    """Reject unknown and missing keys of a parsed table, naming ``where`` and the keys."""
+    unknown = sorted(set(entry) - set(required) - set(optional))
+    if unknown:
+        raise error(f"{where}: unknown key(s) {unknown}; expected {list(required + optional)}")
+    missing = [k for k in required if k not in entry]
+    if missing:
+        raise error(f"{where}: missing key(s) {missing}")
+
+
 def from_mapping(data: Mapping[str, Any], origin: str = "<mapping>") -> CoefficientSet:
     """Build a validated :class:`CoefficientSet` from parsed TOML, naming ``origin`` in errors."""
-    unknown = sorted(set(data) - set(_TOP_LEVEL_REQUIRED) - set(_TOP_LEVEL_OPTIONAL))
-    if unknown:
-        raise CoefficientError(f"{origin}: unknown top-level key(s) {unknown}; expected {list(_TOP_LEVEL_REQUIRED)}")
-    missing = [k for k in _TOP_LEVEL_REQUIRED if k not in data]
-    if missing:
-        raise CoefficientError(f"{origin}: missing top-level key(s) {missing}")
+    check_keys(data, _TOP_LEVEL_REQUIRED, _TOP_LEVEL_OPTIONAL, f"{origin} (top level)")
     values: dict[str, Any] = {"name": data["name"], "source": data["source"]}
     for section, spec in SECTIONS.items():
         table = data[section]
         if not isinstance(table, Mapping):
             raise CoefficientError(f"{origin}: [{section}] must be a table, got {type(table).__name__}")
         expected = [n for n, _, _ in spec]
-        extra = sorted(set(table) - set(expected))
-        if extra:
-            raise CoefficientError(f"{origin}: [{section}] has unknown key(s) {extra}; expected {expected}")
-        absent = [n for n in expected if n not in table]
-        if absent:
-            raise CoefficientError(f"{origin}: [{section}] is missing key(s) {absent}")
+        check_keys(table, tuple(expected), (), f"{origin}: [{section}]")
         for n in expected:
             value = table[n]
             if isinstance(value, bool) or not isinstance(value, (int, float)):

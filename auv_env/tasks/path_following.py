@@ -121,7 +121,7 @@ class PathFollowingTask(Task):
         turns = [courses[k + 1] - courses[k] for k in range(self.n_waypoints - 2)] + [0.0]
         ref = {"wx": tuple(xs), "wy": tuple(ys), "wz": tuple(zs), "cum": tuple(cum), "total_length": cum[-1],
                "seg_length": tuple(lengths + lengths[-1:]), "seg_course": tuple(courses + courses[-1:]),
-               "seg_turn": tuple(turns + [0.0])}
+               "seg_turn": tuple([*turns, 0.0])}
         return (x0, y0, z0, psi0, 0.3, 0.0, 0.0, 0.0), ref
 
     def init_progress(self, ref: Mapping[str, Any], state: Sequence[float]) -> dict[str, Any]:
