@@ -37,8 +37,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents.base import Controller, PlantView, plant_views
-from auv_env.dynamics import steady_speed
 from auv_env.ops import FLOAT_OPS, wrap_angle
+from auv_env.physics.dynamics import steady_speed
 
 
 def heading_loop_eigenvalue(c, kp: float, kd: float, speed: float) -> float:

@@ -1,6 +1,6 @@
 """Nonlinear MPC on the shared model: multiple shooting, built once per controller with CasADi.
 
-The prediction model is :func:`auv_env.dynamics.rk4_step` evaluated symbolically - the plant's own equations,
+The prediction model is :func:`auv_env.physics.dynamics.rk4_step` evaluated symbolically - the plant's own equations,
 no second copy - with the controller's *own* coefficient set (default: the env's nominal set) and the smooth
 ``|a| ~ sqrt(a^2 + eps^2)`` option. The thruster model is the env's: the normalised wrench is allocated with
 the pseudo-inverse, the first-order lag is propagated exactly (thrust states, mean thrust over a step), and
@@ -45,8 +45,8 @@ import numpy as np
 
 import coefficients as coefficient_sets
 from agents.base import Controller, PlantView
-from auv_env import dynamics
 from auv_env.ops import FLOAT_OPS, wrap_angle
+from auv_env.physics import dynamics
 
 log = logging.getLogger(__name__)
 SOLVERS = ("rti", "gn", "ipopt")

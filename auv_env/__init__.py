@@ -8,14 +8,14 @@ Importing the package registers the environments::
     env = gym.make("auv_env/Waypoint-v0", coefficients="hong2022", perturbation=0.2)
     venv = gym.make_vec("auv_env/Waypoint-v0", num_envs=1024, vectorization_mode="vector_entry_point")
 
-The physics lives in :mod:`auv_env.dynamics` (Eq. 3, written once for floats, numpy and CasADi),
-thrusters in :mod:`auv_env.thrusters`, disturbances in :mod:`auv_env.disturbances`, tasks in
+The physics lives in :mod:`auv_env.physics.dynamics` (Eq. 3, written once for floats, numpy and CasADi),
+thrusters in :mod:`auv_env.physics.thrusters`, disturbances in :mod:`auv_env.physics.disturbances`, tasks in
 :mod:`auv_env.tasks`, the composition in :mod:`auv_env.core`.
 """
 
 from gymnasium.envs.registration import register, registry
 
-from auv_env.dynamics import STATE_NAMES, TAU_NAMES, rk4_step, state_derivative
+from auv_env.physics.dynamics import STATE_NAMES, TAU_NAMES, rk4_step, state_derivative
 
 #: Registered ids -> (single-env class, vector-env class, max_episode_steps).
 ENV_IDS = {

@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 
 import coefficients as coefficient_sets
-from auv_env import dynamics
-from auv_env.disturbances import Process, make_current, make_sway_disturbance
-from auv_env.randomization import Randomization
+from auv_env.physics import dynamics
+from auv_env.physics.disturbances import Process, make_current, make_sway_disturbance
+from auv_env.physics.thrusters import ThrusterLayout, layout_from_config
+from auv_env.scenarios.randomization import Randomization
 from auv_env.tasks.base import ObservationSpec, Task
-from auv_env.thrusters import ThrusterLayout, layout_from_config
 from coefficients import CoefficientSet
 
 ACTION_MODES = ("wrench", "thrusters")
@@ -126,9 +126,9 @@ class Simulation:
     Args:
         task: The control task.
         coefficients: Nominal set: a name, a TOML path, or a :class:`coefficients.CoefficientSet`.
-        randomization: Randomisation spec (see :mod:`auv_env.randomization`), or None.
+        randomization: Randomisation spec (see :mod:`auv_env.scenarios.randomization`), or None.
         perturbation: Shorthand for ``randomization={"perturbation": p}``; not both.
-        disturbance: Sway-disturbance process spec (see :mod:`auv_env.disturbances`).
+        disturbance: Sway-disturbance process spec (see :mod:`auv_env.physics.disturbances`).
         current: Ocean-current process spec.
         dt: Control period (s).
         substeps: RK4 steps per control period.

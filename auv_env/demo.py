@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 
 import coefficients
-from auv_env.dynamics import STATE_DIM, rk4_step
-from auv_env.thrusters import ThrusterLayout
+from auv_env.physics.dynamics import STATE_DIM, rk4_step
+from auv_env.physics.thrusters import ThrusterLayout
 
 
 def thrust_schedule(t: float) -> tuple[float, float, float]:

@@ -1,6 +1,6 @@
 """Single-vehicle Gymnasium environments (one class per task, one shared base).
 
-Each environment composes :mod:`auv_env.dynamics` (Eq. 3), :mod:`auv_env.thrusters`, the disturbance and
+Each environment composes :mod:`auv_env.physics.dynamics` (Eq. 3), :mod:`auv_env.physics.thrusters`, the disturbance and
 current processes and a task, through :class:`auv_env.core.Simulation`, on plain floats.
 """
 
@@ -13,18 +13,18 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from auv_env import dynamics
 from auv_env.core import NOISE_BLOCK, Simulation, observation_spec
 from auv_env.ops import FLOAT_OPS
+from auv_env.physics import dynamics
+from auv_env.physics.thrusters import ThrusterLayout
 from auv_env.tasks import DepthHeadingTask, ObservationSpec, PathFollowingTask, StationKeepingTask, Task, WaypointTask
-from auv_env.thrusters import ThrusterLayout
 from coefficients import CoefficientSet
 
 _COMMON_ARGUMENTS = """
     Common keyword arguments (validated at construction; an unknown one raises ``TypeError`` naming it):
 
     * ``coefficients`` (``"hong2022"``): a shipped set name, a TOML path, or a ``CoefficientSet``.
-    * ``randomization`` (``None``): coefficient randomisation spec (see ``auv_env.randomization``), resampled
+    * ``randomization`` (``None``): coefficient randomisation spec (see ``auv_env.scenarios.randomization``), resampled
       at every reset from the env's RNG; ``None`` is the nominal plant.
     * ``perturbation`` (``None``): shorthand, ``p`` -> +/- p relative uniform on all 12 hydrodynamic
       coefficients.

@@ -26,10 +26,10 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from auv_env import dynamics
 from auv_env.core import NOISE_BLOCK, Episode, SimState, Simulation
 from auv_env.env import AUVEnv, DepthHeadingEnv, PathFollowingEnv, StationKeepingEnv, WaypointEnv
 from auv_env.ops import ArrayOps
+from auv_env.physics import dynamics
 from coefficients import CoefficientSet
 
 _SIM_FIELDS = ("path_length", "control_energy", "thruster_energy", "saturated_time", "reached", "failed",

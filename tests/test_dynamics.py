@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import coefficients
-from auv_env import dynamics
-from auv_env.dynamics import kinetic_energy, rk4_step, state_derivative, steady_speed, terminal_heave_speed
+from auv_env.physics import dynamics
+from auv_env.physics.dynamics import kinetic_energy, rk4_step, state_derivative, steady_speed, terminal_heave_speed
 from tests.strategies import coefficient_sets
 
 SETS = [coefficients.load(n) for n in coefficients.available()]

@@ -101,7 +101,7 @@ def test_randomization_valid_reproducible_and_varies_plant():
 
 def test_invalid_samples_are_redrawn_not_passed():
     # +/-150 % makes many draws invalid (damping changes sign); every returned set must still be valid
-    from auv_env.randomization import Randomization
+    from auv_env.scenarios.randomization import Randomization
 
     spec = Randomization.from_config({"coefficients": {"all": {"relative_uniform": 1.5}}, "max_tries": 1000})
     rng = np.random.default_rng(0)
@@ -115,7 +115,7 @@ def test_invalid_samples_are_redrawn_not_passed():
 
 
 def test_covariance_randomization_uses_set_uncertainty():
-    from auv_env.randomization import Randomization
+    from auv_env.scenarios.randomization import Randomization
 
     base = coefficients.load("hong2022")
     unc = coefficients.Uncertainty.from_std({"X_u": 1.0, "Y_v": 0.5})

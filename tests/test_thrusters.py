@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import coefficients
-from auv_env.dynamics import rk4_step, steady_speed
-from auv_env.thrusters import Thruster, ThrusterLayout, layout_from_config
+from auv_env.physics.dynamics import rk4_step, steady_speed
+from auv_env.physics.thrusters import Thruster, ThrusterLayout, layout_from_config
 
 
 def test_default_allocation_matrix():
