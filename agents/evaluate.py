@@ -33,7 +33,7 @@ def make_controller(spec: str, env: Any, **options: Any) -> Any:
         from agents.los_pid import LOSPIDController
 
         return LOSPIDController(env, **options)
-    from agents.training import load_policy
+    from agents.runs import load_policy
 
     return load_policy(spec, env)
 
@@ -153,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     env_id = args.env
     env_kwargs: dict[str, Any] = {}
     if env_id is None and Path(spec).is_dir():
-        from agents.training import run_environment
+        from agents.runs import run_environment
 
         env_id, env_kwargs = run_environment(spec)
     env_id = env_id or "auv_env/Waypoint-v0"

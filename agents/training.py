@@ -34,22 +34,17 @@ import numpy as np
 import yaml
 
 import auv_env
+from agents.runs import (  # noqa: F401  (re-exported: the run-folder API lived here)
+    ALGORITHMS,
+    ConfigError,
+    NormalizedPolicy,
+    load_policy,
+    run_environment,
+)
+from agents.runs import algorithm_class as _algorithm_class
 
-ALGORITHMS = ("ppo", "sac", "td3")
 META_KEYS = {"n_timesteps", "n_envs", "normalize", "env_kwargs", "eval_freq", "eval_episodes"}
 EVAL_SEED = 10_000
-
-
-class ConfigError(ValueError):
-    """A configuration problem; the message names the file and key."""
-
-
-def _algorithm_class(algo: str) -> type:
-    import stable_baselines3 as sb3
-
-    if algo not in ALGORITHMS:
-        raise ConfigError(f"unknown algorithm {algo!r}; choose from {list(ALGORITHMS)}")
-    return {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[algo]
 
 
 def _parse_value(text: str) -> Any:
@@ -135,64 +130,72 @@ def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict
 
 
 # -- environments ------------------------------------------------------------------------------------------
-def _vec_env_base():
+def _native_vec_env_class() -> type:
+    """Build NativeVecEnv on first use, so that importing this module does not load torch/SB3."""
     from stable_baselines3.common.vec_env import VecEnv
 
-    return VecEnv
+    class NativeVecEnv(VecEnv):
+        """SB3 ``VecEnv`` over this package's native vector env (same-step autoreset, as SB3 expects)."""
+
+        def __init__(self, env_id: str, num_envs: int, seed: int, **env_kwargs: Any) -> None:
+            import gymnasium as gym
+
+            self.venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
+                                     autoreset_mode="SameStep", **env_kwargs).unwrapped
+            super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
+            self._seed = seed
+            self._actions: np.ndarray | None = None
+
+        def reset(self) -> np.ndarray:
+            """Reset all sub-environments (the first reset uses the seed)."""
+            seed, self._seed = self._seed, None
+            obs, _ = self.venv.reset(seed=seed)
+            return obs
+
+        def step_async(self, actions: np.ndarray) -> None:
+            """Store the actions."""
+            self._actions = np.asarray(actions)
+
+        def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+            """Step; ended sub-environments are reset at once, their last observation in ``terminal_observation``."""
+            obs, reward, terminated, truncated, info = self.venv.step(self._actions)
+            dones = terminated | truncated
+            infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+            for i in np.flatnonzero(dones):
+                infos[i]["terminal_observation"] = info["final_obs"][i]
+                infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+                infos[i]["is_success"] = bool(info["is_success"][i])
+                infos[i]["episode_metrics"] = {k: float(v[i]) for k, v in info["episode_metrics"].items()}
+            return obs, reward.astype(np.float32), dones, infos
+
+        def close(self) -> None:
+            """Nothing to release."""
+
+        def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+            """Attribute of the (shared) vector env, once per index."""
+            return [getattr(self.venv, attr_name)] * len(self._get_indices(indices))
+
+        def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+            """Set an attribute of the vector env."""
+            setattr(self.venv, attr_name, value)
+
+        def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
+            """Call a method of the vector env."""
+            return [getattr(self.venv, method_name)(*args, **kwargs)] * len(self._get_indices(indices))
+
+        def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+            """Not wrapped by Gymnasium wrappers."""
+            return [False] * len(self._get_indices(indices))
+
+    NativeVecEnv.__qualname__ = "NativeVecEnv"  # picklable by name through the module __getattr__
+    return NativeVecEnv
 
 
-class NativeVecEnv(_vec_env_base()):  # type: ignore[misc]
-    """SB3 ``VecEnv`` over this package's native vector env (same-step autoreset, as SB3 expects)."""
-
-    def __init__(self, env_id: str, num_envs: int, seed: int, **env_kwargs: Any) -> None:
-        import gymnasium as gym
-
-        self.venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
-                                 autoreset_mode="SameStep", **env_kwargs).unwrapped
-        super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
-        self._seed = seed
-        self._actions: np.ndarray | None = None
-
-    def reset(self) -> np.ndarray:
-        """Reset all sub-environments (the first reset uses the seed)."""
-        seed, self._seed = self._seed, None
-        obs, _ = self.venv.reset(seed=seed)
-        return obs
-
-    def step_async(self, actions: np.ndarray) -> None:
-        """Store the actions."""
-        self._actions = np.asarray(actions)
-
-    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
-        """Step; ended sub-environments are reset at once, their last observation in ``terminal_observation``."""
-        obs, reward, terminated, truncated, info = self.venv.step(self._actions)
-        dones = terminated | truncated
-        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
-        for i in np.flatnonzero(dones):
-            infos[i]["terminal_observation"] = info["final_obs"][i]
-            infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
-            infos[i]["is_success"] = bool(info["is_success"][i])
-            infos[i]["episode_metrics"] = {k: float(v[i]) for k, v in info["episode_metrics"].items()}
-        return obs, reward.astype(np.float32), dones, infos
-
-    def close(self) -> None:
-        """Nothing to release."""
-
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        """Attribute of the (shared) vector env, once per index."""
-        return [getattr(self.venv, attr_name)] * len(self._get_indices(indices))
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        """Set an attribute of the vector env."""
-        setattr(self.venv, attr_name, value)
-
-    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
-        """Call a method of the vector env."""
-        return [getattr(self.venv, method_name)(*args, **kwargs)] * len(self._get_indices(indices))
-
-    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        """Not wrapped by Gymnasium wrappers."""
-        return [False] * len(self._get_indices(indices))
+def __getattr__(name: str) -> Any:
+    if name == "NativeVecEnv":  # PEP 562: created lazily, then cached as a module attribute
+        cls = globals()["NativeVecEnv"] = _native_vec_env_class()
+        return cls
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def make_training_env(algo: str, env_id: str, n_envs: int, seed: int, env_kwargs: dict[str, Any]) -> Any:
@@ -200,7 +203,7 @@ def make_training_env(algo: str, env_id: str, n_envs: int, seed: int, env_kwargs
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
     if algo == "ppo":
-        return VecMonitor(NativeVecEnv(env_id, n_envs, seed, **env_kwargs))
+        return VecMonitor(__getattr__("NativeVecEnv")(env_id, n_envs, seed, **env_kwargs))
     venv = DummyVecEnv([lambda: auv_env.make(env_id, **env_kwargs) for _ in range(n_envs)])
     venv.seed(seed)
     return VecMonitor(venv)
@@ -225,64 +228,6 @@ def git_revision() -> str | None:
         return rev + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return None
-
-
-def run_environment(run_dir: str | os.PathLike[str]) -> tuple[str, dict[str, Any]]:
-    """The env id and keyword arguments a run (folder, or a model file inside it) was trained on."""
-    folder = Path(run_dir) if Path(run_dir).is_dir() else Path(run_dir).parent
-    config = yaml.safe_load((folder / "config.yaml").read_text())
-    return config["env_id"], dict(config["hyperparameters"].get("env_kwargs", {}))
-
-
-class NormalizedPolicy:
-    """An SB3 model plus frozen VecNormalize observation statistics, behind SB3's ``predict``."""
-
-    def __init__(self, model: Any, normalizer: Any = None) -> None:
-        self.model = model
-        self.normalizer = normalizer
-
-    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        """Normalise the observation as in training, then ask the model."""
-        obs = np.asarray(observation, dtype=np.float32)
-        if self.normalizer is not None:
-            obs = self.normalizer.normalize_obs(obs)
-        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
-
-
-def load_policy(path: str | os.PathLike[str], env: Any = None, which: str = "best") -> NormalizedPolicy:
-    """A trained policy from a run folder (``which`` = best or final) or a ``.zip`` model.
-
-    A ``vecnormalize.pkl`` in the folder (or beside the model) is loaded, frozen, and applied to observations.
-    """
-    import pickle
-
-    path = Path(path)
-    if path.is_dir():
-        config = yaml.safe_load((path / "config.yaml").read_text())
-        algo = config["algorithm"]
-        best = which == "best" and (path / "best_model.zip").exists()
-        model_path = path / ("best_model.zip" if best else "model_final.zip")
-        norm_path = path / ("vecnormalize_best.pkl" if best and (path / "vecnormalize_best.pkl").exists()
-                            else "vecnormalize.pkl")
-    else:
-        if not path.exists():
-            raise FileNotFoundError(f"no model at {path}")
-        algo = next((a for a in ALGORITHMS if a in path.name.lower()), None)
-        config = yaml.safe_load((path.parent / "config.yaml").read_text()) if (path.parent / "config.yaml").exists() \
-            else {}
-        algo = config.get("algorithm", algo)
-        if algo is None:
-            raise ConfigError(f"cannot tell the algorithm of {path}; keep it in its run folder")
-        model_path, norm_path = path, path.parent / "vecnormalize.pkl"
-    model = _algorithm_class(algo).load(model_path, device="cpu")
-    normalizer = None
-    if norm_path.exists():
-        with norm_path.open("rb") as handle:
-            normalizer = pickle.load(handle)
-        normalizer.training = False
-        normalizer.norm_reward = False
-    return NormalizedPolicy(model, normalizer)
 
 
 def _normalizer_saver(folder: Path) -> Any:
