@@ -1,26 +1,82 @@
 """Score any controller - MPC, LOS/PID or an SB3 model - on fixed seeds with the env's episode metrics.
 
     python -m agents.evaluate --controller mpc|pid|PATH_TO_SB3_MODEL|RUN_DIR --env ID [--episodes N]
-        [--perturbation P] [--seed S] [--csv FILE] [--plot FILE] [--solver rti|gn|ipopt]
+        [--perturbation P] [--scenario LEVEL] [--env-kwarg KEY=YAML ...] [--seed S] [--csv FILE] [--plot FILE]
+        [--solver rti|gn|ipopt] [--horizon N]
 
 Episode ``i`` is reset with seed ``S + i``, so every controller meets the same plants, starts, references and
 disturbance realisations. Prints the success rate and each metric's mean +/- std, plus solve-time statistics
 for the MPC; optionally writes the per-episode rows as CSV and a trajectory plot of the first episode.
+
+A run folder (or a model zip inside one) is evaluated on the env it was trained on; ``--perturbation P`` then
+replaces the run's randomisation (``0`` = the nominal plant). ``--scenario LEVEL`` passes the env keyword
+``scenario``; ``--env-kwarg KEY=YAML`` sets any env keyword (a dotted key sets a nested entry:
+``--env-kwarg current.speed=0.4``). A user mistake prints one ``error: ...`` line and exits with status 2; output
+paths are checked before any episode runs.
+
+:func:`run_episodes` is THE evaluation routine of this project (training's comparison and the study runner call
+it); each row carries the episode metrics, the return, the wall time and, for controllers with ``stats`` (the
+MPC), the episode's solve-time statistics and solver counters.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import csv
 import math
+import os
+import sys
 import time
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import yaml
 
 import auv_env
+
+
+class UsageError(ValueError):
+    """A user mistake (bad argument, unreadable file); the CLIs print it as one ``error:`` line."""
+
+
+def _runs() -> Any:
+    """The run-folder helpers (``agents.runs``; ``agents.training`` before they moved there)."""
+    try:
+        import agents.runs as runs
+    except ImportError:  # pragma: no cover - until agents/runs.py lands
+        import agents.training as runs
+    return runs
+
+
+def set_env_path(kwargs: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
+    """A copy of ``kwargs`` with ``key`` set to ``value``; a dotted key sets a nested entry.
+
+    ``current.speed`` turns ``current="constant"`` into ``{"kind": "constant", "speed": value}`` and creates missing
+    mappings, so a stressor can be swept inside a process spec.
+    """
+    parts = key.split(".")
+    if not all(p.isidentifier() for p in parts):
+        raise UsageError(f"env keyword {key!r}: expected NAME or NAME.FIELD[.FIELD...]")
+    out = copy.deepcopy(dict(kwargs))
+    node = out
+    for i, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = {}
+        elif isinstance(child, str):
+            child = {"kind": child}
+        elif isinstance(child, Mapping):
+            child = dict(child)
+        else:
+            raise UsageError(f"env keyword {'.'.join(parts[:i + 1])!r} holds {child!r}; cannot set {key!r} inside it")
+        node[part] = child
+        node = child
+    node[parts[-1]] = value
+    return out
 
 
 def make_controller(spec: str, env: Any, **options: Any) -> Any:
@@ -33,15 +89,85 @@ def make_controller(spec: str, env: Any, **options: Any) -> Any:
         from agents.los_pid import LOSPIDController
 
         return LOSPIDController(env, **options)
-    from agents.runs import load_policy
+    if options:
+        raise UsageError(f"controller {spec!r}: a trained policy takes no options, got {sorted(options)}")
+    return _runs().load_policy(spec, env)
 
-    return load_policy(spec, env)
+
+def check_policy_path(spec: str) -> Path:
+    """Check that ``spec`` names a run folder or a model zip (before anything is loaded); returns the path."""
+    path = Path(spec)
+    if not path.exists():
+        raise UsageError(f"controller {spec!r}: not mpc or pid, and no such file or folder")
+    if path.is_dir():
+        if not (path / "config.yaml").is_file():
+            raise UsageError(f"controller {spec!r}: a folder but not a training run (no config.yaml)")
+        if not any((path / name).is_file() for name in ("best_model.zip", "model_final.zip")):
+            raise UsageError(f"controller {spec!r}: run folder without best_model.zip or model_final.zip")
+    elif path.suffix != ".zip":
+        raise UsageError(f"controller {spec!r}: expected a .zip SB3 model or a run folder")
+    return path
+
+
+def load_user_policy(spec: str, env: Any) -> Any:
+    """:func:`make_controller` for a run folder / model zip, with every file problem as one :class:`UsageError`."""
+    import pickle
+    import zipfile
+
+    check_policy_path(spec)
+    try:
+        return make_controller(spec, env)
+    except UsageError:
+        raise
+    except (OSError, EOFError, UnicodeDecodeError, zipfile.BadZipFile, pickle.UnpicklingError, yaml.YAMLError,
+            KeyError, ValueError, TypeError, AttributeError) as exc:
+        raise UsageError(f"controller {spec!r}: cannot load ({type(exc).__name__}: {exc})") from None
+
+
+def policy_environment(spec: str) -> tuple[str, dict[str, Any]] | None:
+    """The env id and keyword arguments a run folder (or a model zip inside one) was trained on; None otherwise."""
+    path = Path(spec)
+    folder = path if path.is_dir() else path.parent
+    if spec in ("mpc", "pid") or not (folder / "config.yaml").is_file():
+        return None
+    try:
+        return _runs().run_environment(folder)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError, AttributeError) as exc:
+        raise UsageError(f"{folder / 'config.yaml'}: not a readable run config ({type(exc).__name__}: {exc})") \
+            from None
+
+
+def make_env(env_id: str, env_kwargs: Mapping[str, Any] | None = None, max_episode_steps: int | None = None) -> Any:
+    """``auv_env.make`` with a bad id or env argument turned into one :class:`UsageError`."""
+    kwargs = dict(env_kwargs or {})
+    try:
+        return auv_env.make(env_id, max_episode_steps=max_episode_steps, **kwargs)
+    except gym.error.Error as exc:
+        raise UsageError(f"env {env_id!r}: {exc}") from None
+    except (ValueError, TypeError, KeyError, OSError) as exc:
+        raise UsageError(f"env {env_id!r} with {kwargs}: {exc}") from None
+
+
+def _solver_counters(controller: Any) -> dict[str, Any] | None:
+    stats = getattr(controller, "stats", None)
+    if not isinstance(stats, dict) or "solve_times" not in stats:
+        return None
+    counters = {k: v for k, v in stats.items() if isinstance(v, (int, np.integer)) and not isinstance(v, bool)}
+    return {"n_times": len(stats["solve_times"]), **counters}
 
 
 def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record: bool = False) -> dict[str, Any]:
-    """Run ``episodes`` episodes on seeds ``seed, seed + 1, ...``; returns per-episode metrics (and a trajectory)."""
-    rows, trajectory = [], []
+    """Run ``episodes`` episodes on seeds ``seed, seed + 1, ...``; returns per-episode metrics (and a trajectory).
+
+    Returns ``{"rows": [...], "trajectory": (T, 8) array of episode 0 if record, "solve_times": [...]}``: each row
+    has ``episode, seed, return, steps, wall_time`` and every ``info["episode_metrics"]`` entry; for a controller
+    with ``stats["solve_times"]`` (the MPC) also ``solve_count, solve_time_mean/median/p90/max`` (s) and the
+    episode's increments of its integer counters (``solver_failures``, ``solver_late``, ...); ``solve_times`` then
+    holds each episode's raw solve times (one list per episode).
+    """
+    rows, trajectory, episode_times = [], [], []
     for i in range(episodes):
+        before = _solver_counters(controller)
         obs, _ = env.reset(seed=seed + i)
         total, start, steps = 0.0, time.perf_counter(), 0
         episode_start = True
@@ -58,8 +184,17 @@ def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record
         row = {"episode": i, "seed": seed + i, "return": total, "steps": steps,
                "wall_time": time.perf_counter() - start}
         row.update({k: float(v) for k, v in info["episode_metrics"].items()})
+        if before is not None:
+            after = _solver_counters(controller)
+            times = np.asarray(controller.stats["solve_times"][before["n_times"]:], dtype=float)
+            episode_times.append(times.tolist())
+            row["solve_count"] = int(times.size)
+            for name, fn in (("mean", np.mean), ("median", np.median), ("max", np.max)):
+                row[f"solve_time_{name}"] = float(fn(times)) if times.size else math.nan
+            row["solve_time_p90"] = float(np.quantile(times, 0.9)) if times.size else math.nan
+            row.update({f"solver_{k}": int(after[k] - before.get(k, 0)) for k in after if k != "n_times"})
         rows.append(row)
-    return {"rows": rows, "trajectory": np.array(trajectory)}
+    return {"rows": rows, "trajectory": np.array(trajectory), "solve_times": episode_times}
 
 
 def summarize(rows: list[dict[str, Any]]) -> dict[str, tuple[float, float]]:
@@ -75,14 +210,26 @@ def summarize(rows: list[dict[str, Any]]) -> dict[str, tuple[float, float]]:
 
 def evaluate(controller_spec: str, env_id: str, episodes: int = 20, seed: int = 0, perturbation: float | None = None,
              env_kwargs: dict[str, Any] | None = None, controller_options: dict[str, Any] | None = None,
-             record: bool = False) -> dict[str, Any]:
-    """Build the env and the controller, run the episodes, summarise. Returns a dict for printing/saving."""
+             record: bool = False, max_episode_steps: int | None = None) -> dict[str, Any]:
+    """Build the env and the controller, run the episodes, summarise. Returns a dict for printing/saving.
+
+    ``perturbation`` (when not None) replaces any randomisation in ``env_kwargs``: 0 is the nominal plant.
+    """
     kwargs = dict(env_kwargs or {})
-    if perturbation:
-        kwargs["perturbation"] = perturbation
-    env = auv_env.make(env_id, **kwargs)
-    controller = make_controller(controller_spec, env, **(controller_options or {}))
+    if perturbation is not None:
+        kwargs.pop("randomization", None)
+        kwargs.pop("perturbation", None)
+        if perturbation:
+            kwargs["perturbation"] = perturbation
+    env = make_env(env_id, kwargs, max_episode_steps)
+    if controller_spec in ("mpc", "pid"):
+        controller = make_controller(controller_spec, env, **(controller_options or {}))
+    else:
+        if controller_options:
+            raise UsageError(f"controller {controller_spec!r}: a trained policy takes no options")
+        controller = load_user_policy(controller_spec, env)
     result = run_episodes(controller, env, episodes, seed, record)
+    result["env_kwargs"] = kwargs
     result["summary"] = summarize(result["rows"])
     result["success_rate"] = float(np.mean([r["success"] for r in result["rows"]]))
     if hasattr(controller, "solve_time_summary"):
@@ -96,24 +243,42 @@ def format_result(name: str, result: dict[str, Any]) -> str:
     lines = [f"{name}: success {result['success_rate']:.0%} over {len(result['rows'])} episodes"]
     for k, (mean, std) in result["summary"].items():
         lines.append(f"  {k:16s} {mean:12.4g} +/- {std:.3g}")
-    if "solve_times" in result:
+    if "solver_stats" in result:
         st = result["solve_times"]
         lines.append(f"  solve time (ms)  median {st['median'] * 1e3:.2f}, p90 {st['p90'] * 1e3:.2f}, "
                      f"max {st['max'] * 1e3:.2f}; {result['solver_stats']}")
     return "\n".join(lines)
 
 
-def write_csv(rows: list[dict[str, Any]], path: str | Path) -> None:
-    """Per-episode rows as CSV."""
+def check_output_path(path: str | os.PathLike[str], what: str) -> Path:
+    """Refuse an output path that exists (never overwrite) or whose parent is not a folder; before any work."""
+    path = Path(path)
+    if path.is_dir():
+        raise UsageError(f"{what} {str(path)!r} is a folder; give a file name")
+    if path.exists() or path.is_symlink():
+        raise UsageError(f"{what} {str(path)!r} exists; refusing to overwrite it")
+    parent = path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise UsageError(f"{what} {str(path)!r}: {str(parent)!r} is not a folder")
+    if not os.access(parent, os.W_OK):
+        raise UsageError(f"{what} {str(path)!r}: {str(parent)!r} is not writable")
+    return path
+
+
+def write_csv(rows: list[dict[str, Any]], path: str | os.PathLike[str]) -> None:
+    """Per-episode rows as CSV (columns: the union over rows, in first-seen order)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    fields = list(dict.fromkeys(k for row in rows for k in row))
     with path.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer = csv.DictWriter(handle, fieldnames=fields)
         writer.writeheader()
         writer.writerows(rows)
 
 
-def plot_trajectory(trajectory: np.ndarray, path: str | Path, title: str) -> None:
+def plot_trajectory(trajectory: np.ndarray, path: str | os.PathLike[str], title: str) -> None:
     """Top view and depth of a recorded trajectory."""
     import matplotlib
 
@@ -133,42 +298,119 @@ def plot_trajectory(trajectory: np.ndarray, path: str | Path, title: str) -> Non
     plt.close(fig)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point."""
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def parse_env_kwargs(items: list[str], what: str = "--env-kwarg") -> list[tuple[str, Any]]:
+    """``KEY=YAML`` strings -> (key, value) pairs (values parsed as YAML, never evaluated)."""
+    out = []
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise UsageError(f"{what} {item!r}: expected KEY=VALUE (VALUE in YAML)")
+        try:
+            value = yaml.safe_load(text) if text else None
+        except yaml.YAMLError as exc:
+            raise UsageError(f"{what} {item!r}: value is not YAML ({exc})") from None
+        out.append((key, value))
+    return out
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, status 2 (argparse would print the usage too)
+        raise UsageError(message)
+
+
+def _int_at_least(minimum: int, name: str) -> Any:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {minimum}, got {value}")
+        return value
+    return parse
+
+
+def _perturbation(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--perturbation must be a number, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"--perturbation must be finite and >= 0, got {text!r}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The CLI's argument parser."""
+    parser = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir", nargs="?", help="a training run folder (same as --controller RUN_DIR)")
     parser.add_argument("--controller", help="mpc, pid, a .zip SB3 model or a run folder")
     parser.add_argument("--env", help="environment id (default: the run's, else auv_env/Waypoint-v0)")
-    parser.add_argument("--episodes", type=int, default=20)
-    parser.add_argument("--perturbation", type=float, default=None, help="+/- relative randomisation of the plant")
-    parser.add_argument("--seed", type=int, default=10_000)
+    parser.add_argument("--episodes", type=_int_at_least(1, "--episodes"), default=20)
+    parser.add_argument("--perturbation", type=_perturbation, default=None,
+                        help="+/- relative randomisation of the plant; 0 = the nominal plant (overrides a run's)")
+    parser.add_argument("--scenario", help="scenario level (env keyword scenario)")
+    parser.add_argument("--env-kwarg", action="append", default=[], metavar="KEY=YAML",
+                        help="any env keyword argument, value in YAML; dotted keys set nested entries")
+    parser.add_argument("--max-episode-steps", type=_int_at_least(1, "--max-episode-steps"))
+    parser.add_argument("--seed", type=_int_at_least(0, "--seed"), default=10_000)
     parser.add_argument("--solver", choices=("rti", "gn", "ipopt"), help="MPC solver route")
-    parser.add_argument("--horizon", type=int, help="MPC horizon")
-    parser.add_argument("--csv", help="write per-episode rows here")
-    parser.add_argument("--plot", help="write a trajectory plot of the first episode here")
-    args = parser.parse_args(argv)
+    parser.add_argument("--horizon", type=_int_at_least(1, "--horizon"), help="MPC horizon")
+    parser.add_argument("--csv", help="write per-episode rows here (a new file)")
+    parser.add_argument("--plot", help="write a trajectory plot of the first episode here (a new file)")
+    return parser
+
+
+def _run(argv: list[str] | None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.controller and args.run_dir:
+        raise UsageError("give either --controller or a RUN_DIR, not both")
     spec = args.controller or args.run_dir
     if spec is None:
-        parser.error("give --controller or a RUN_DIR")
-    env_id = args.env
+        raise UsageError("give --controller mpc|pid|MODEL_ZIP|RUN_DIR or a RUN_DIR")
+    if spec not in ("mpc", "pid"):
+        check_policy_path(spec)
+        if args.solver or args.horizon:
+            raise UsageError("--solver and --horizon apply to --controller mpc only")
+    csv_path = check_output_path(args.csv, "--csv") if args.csv else None
+    plot_path = check_output_path(args.plot, "--plot") if args.plot else None
+    if csv_path is not None and plot_path is not None and csv_path.resolve() == plot_path.resolve():
+        raise UsageError("--csv and --plot name the same file")
     env_kwargs: dict[str, Any] = {}
-    if env_id is None and Path(spec).is_dir():
-        from agents.runs import run_environment
-
-        env_id, env_kwargs = run_environment(spec)
-    env_id = env_id or "auv_env/Waypoint-v0"
+    trained = policy_environment(spec)
+    if trained is not None and args.env in (None, trained[0]):
+        env_id, env_kwargs = trained
+    else:
+        env_id = args.env or "auv_env/Waypoint-v0"
+    if args.scenario is not None:
+        env_kwargs["scenario"] = args.scenario
+    for key, value in parse_env_kwargs(args.env_kwarg):
+        env_kwargs = set_env_path(env_kwargs, key, value)
     options: dict[str, Any] = {}
     if spec == "mpc":
         options.update({k: v for k, v in (("solver", args.solver), ("horizon", args.horizon)) if v is not None})
     result = evaluate(spec, env_id, args.episodes, args.seed, args.perturbation, env_kwargs, options,
-                      record=bool(args.plot))
-    print(format_result(f"{spec} on {env_id}" + (f" (perturbation {args.perturbation})" if args.perturbation else ""),
-                        result))
-    if args.csv:
-        write_csv(result["rows"], args.csv)
-    if args.plot:
-        plot_trajectory(result["trajectory"], args.plot, f"{spec} on {env_id}")
+                      record=plot_path is not None, max_episode_steps=args.max_episode_steps)
+    label = f"{spec} on {env_id}"
+    if args.perturbation is not None:
+        label += f" (perturbation {args.perturbation:g})"
+    if args.scenario is not None:
+        label += f" (scenario {args.scenario})"
+    print(format_result(label, result))
+    if csv_path is not None:
+        write_csv(result["rows"], csv_path)
+    if plot_path is not None:
+        plot_trajectory(result["trajectory"], plot_path, label)
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point: a user mistake prints one ``error:`` line and returns 2."""
+    try:
+        return _run(argv)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
