@@ -37,6 +37,10 @@ class StationKeepingTask(Task):
         heading_weight: Weight of the heading score relative to the position score.
         lost_distance: Distance (m) at which the episode fails.
         success_rms_distance: Episode success needs an RMS distance below this (m).
+        success_radius: If set (m), episode success also needs the vehicle to have stayed within this 3-D distance
+            of the target for ``hold_time`` s without a break (the first time it has is ``time_to_goal``, and
+            earns the success bonus once). None (default): the RMS criterion alone.
+        hold_time: Continuous time inside ``success_radius`` that counts as holding station (s, >= 0).
     """
 
     name = "station_keeping"
@@ -54,7 +58,8 @@ class StationKeepingTask(Task):
     def __init__(self, depth_range: Sequence[float] = (5.0, 20.0), start_offset: float = 3.0,
                  start_depth_offset: float = 1.0, start_heading_error: float = 0.5,
                  position_tolerance: float = 1.0, heading_tolerance: float = 0.3, heading_weight: float = 0.25,
-                 lost_distance: float = 25.0, success_rms_distance: float = 2.0) -> None:
+                 lost_distance: float = 25.0, success_rms_distance: float = 2.0,
+                 success_radius: float | None = None, hold_time: float = 0.0) -> None:
         owner = "StationKeeping"
         self.depth_range = check_range(owner, "depth_range", depth_range, minimum=0.0)
         check_positive(owner, position_tolerance=position_tolerance, heading_tolerance=heading_tolerance,
@@ -67,6 +72,23 @@ class StationKeepingTask(Task):
         self.start_heading_error, self.heading_weight = float(start_heading_error), float(heading_weight)
         self.position_tolerance, self.heading_tolerance = float(position_tolerance), float(heading_tolerance)
         self.lost_distance, self.success_rms_distance = float(lost_distance), float(success_rms_distance)
+        if success_radius is not None:
+            check_positive(owner, success_radius=success_radius)
+            success_radius = float(success_radius)
+        if isinstance(hold_time, bool) or not (isinstance(hold_time, (int, float)) and math.isfinite(hold_time)
+                                               and hold_time >= 0):
+            raise ValueError(f"{owner}: hold_time must be a non-negative number of seconds, got {hold_time!r}")
+        if hold_time and success_radius is None:
+            raise ValueError(f"{owner}: hold_time needs success_radius (the radius to hold within)")
+        self.success_radius, self.hold_time = success_radius, float(hold_time)
+
+    def init_progress(self, ref: Mapping[str, Any], state: Sequence[float]) -> dict[str, Any]:
+        """With ``success_radius``: when the current stay inside began (inf: outside) and whether it was held."""
+        if self.success_radius is None:
+            return {}
+        d = math.sqrt((ref["target_x"] - state[0]) ** 2 + (ref["target_y"] - state[1]) ** 2
+                      + (ref["target_z"] - state[2]) ** 2)
+        return {"inside_since": 0.0 if d <= self.success_radius else math.inf, "held": 0.0}
 
     def sample(self, rng: np.random.Generator) -> tuple[tuple[float, ...], dict[str, Any]]:
         """Target pose, and a start near it, at rest."""
@@ -96,8 +118,17 @@ class StationKeepingTask(Task):
             ops.cos(e_psi),
             ops.minimum(distance / 10.0, _CLIP),
         ]
-        return TaskStep(obs, reward, false_like(ops, distance), distance > self.lost_distance, (distance, e_psi), {})
+        if self.success_radius is None:
+            return TaskStep(obs, reward, false_like(ops, distance), distance > self.lost_distance, (distance, e_psi),
+                            {})
+        inside = distance <= self.success_radius
+        since = ops.where(inside, ops.minimum(prog["inside_since"], t), math.inf)
+        held = inside & (t - since >= self.hold_time - 1e-9)
+        success = held & (prog["held"] == 0.0)  # the event, once: the bonus is paid once
+        progress = {"inside_since": since, "held": ops.where(held, 1.0, prog["held"])}
+        return TaskStep(obs, reward, success, distance > self.lost_distance, (distance, e_psi), progress)
 
     def episode_success(self, ops: Any, reached: Any, failed: Any, rms_errors: Mapping[str, Any]) -> Any:
-        """Success: no failure and an RMS distance below ``success_rms_distance``."""
-        return (failed == False) & (rms_errors["distance"] < self.success_rms_distance)  # noqa: E712
+        """Success: no failure, an RMS distance below ``success_rms_distance`` (and the hold, if configured)."""
+        ok = (failed == False) & (rms_errors["distance"] < self.success_rms_distance)  # noqa: E712
+        return ok if self.success_radius is None else ok & reached
