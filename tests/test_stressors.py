@@ -152,6 +152,12 @@ def test_wave_flow_is_divergence_free_and_its_acceleration_is_the_time_derivativ
     assert abs(div) < 1e-7
     dv_dt = (f(t + eps, x, y, z)[:3] - f(t - eps, x, y, z)[:3]) / (2 * eps)
     np.testing.assert_allclose(f(t, x, y, z)[3:], dv_dt, atol=1e-7)
+    # along a moving vehicle's path: the total derivative of v(t, p + V t)
+    vel = np.array([0.8, -0.4, 0.3])
+    along = (f(t + eps, *(np.array([x, y, z]) + eps * vel))[:3] - f(t - eps, *(np.array([x, y, z]) - eps * vel))[:3])
+    moving = np.array(flow.flow(FLOAT_OPS, t, x, y, z, *vel))
+    np.testing.assert_allclose(moving[:3], f(t, x, y, z)[:3], atol=0)
+    np.testing.assert_allclose(moving[3:], along / (2 * eps), atol=1e-7)
 
 
 def test_jonswap_components_give_the_significant_height():

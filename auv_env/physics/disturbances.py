@@ -19,8 +19,9 @@ speed, 1.02 m/s: beyond it no controller can hold station), vertical currents up
 Flows
 -----
 The water velocity the dynamics see is a *flow*: an object with
-``flow(ops, t, x, y, z) -> (v_n, v_e, v_d, a_n, a_e, a_d)``, the NED water velocity (m/s) at time ``t`` and
-NED position ``(x, y, z)`` and its time derivative (m/s^2). A current process gives a
+``flow(ops, t, x, y, z, xdot, ydot, zdot) -> (v_n, v_e, v_d, a_n, a_e, a_d)``, the NED water velocity (m/s) at
+time ``t`` and NED position ``(x, y, z)`` and its rate of change (m/s^2) along the path of a vehicle moving at
+``(xdot, ydot, zdot)``. A current process gives a
 :class:`UniformFlow` per control step (uniform in space and held over the step, so its acceleration is zero);
 :mod:`auv_env.physics.waves` gives wave orbital velocities that vary with time and depth; :class:`FlowSum`
 adds them.
@@ -83,8 +84,9 @@ class UniformFlow:
     v_e: Any
     v_d: Any = 0.0
 
-    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
-        """Velocity (NED, m/s) and its time derivative (zero)."""
+    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
+             zdot: Any = None) -> tuple[Any, ...]:
+        """Velocity (NED, m/s) and its rate of change (zero, also along a moving vehicle's path)."""
         return (self.v_n, self.v_e, self.v_d, 0.0, 0.0, 0.0)
 
 
@@ -94,11 +96,12 @@ class FlowSum:
 
     parts: tuple[Any, ...]
 
-    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
-        """Component-wise sum of the parts' velocities and accelerations."""
-        total = list(self.parts[0].flow(ops, t, x, y, z))
+    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
+             zdot: Any = None) -> tuple[Any, ...]:
+        """Component-wise sum of the parts' velocities and rates of change."""
+        total = list(self.parts[0].flow(ops, t, x, y, z, xdot, ydot, zdot))
         for part in self.parts[1:]:
-            for i, value in enumerate(part.flow(ops, t, x, y, z)):
+            for i, value in enumerate(part.flow(ops, t, x, y, z, xdot, ydot, zdot)):
                 total[i] = total[i] + value
         return tuple(total)
 

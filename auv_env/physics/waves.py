@@ -11,10 +11,10 @@ components ``i`` with amplitude ``a_i``, frequency ``w_i``, wave number ``k_i`` 
     dispersion  w_i^2 = g k_i tanh(k_i h);     deep water (h = None): C = S = exp(-k_i z), w_i^2 = g k_i
 
 so the orbital velocities decay with depth ``z`` (the NED z coordinate is positive down, hence ``exp(-k z)``)
-and vanish at the sea bed in finite depth. ``flow(ops, t, x, y, z)`` returns the NED velocity and its local
-time derivative ``dv/dt`` (the fluid acceleration to first order: the convective part is second order in the
-wave steepness) - the input the dynamics needs for the relative-velocity form with the Froude-Krylov and
-added-mass fluid-acceleration force (Fossen 2011, Sec. 10.3).
+and vanish at the sea bed in finite depth. ``flow(ops, t, x, y, z, xdot, ydot, zdot)`` returns the NED velocity
+and its rate of change along the path of a vehicle moving at ``(xdot, ydot, zdot)`` (without them: the local
+``dv/dt``, which is the fluid acceleration to first order in the steepness) - what the dynamics needs for the
+relative-velocity form with the Froude-Krylov and added-mass fluid-acceleration force (Fossen 2011, Sec. 10.3).
 
 Spectra: ``"regular"`` is one component of height ``height`` (amplitude ``height / 2``); ``"jonswap"``
 (DNV-RP-C205, ``gamma`` = 3.3 by default) is sampled by ``components`` frequencies, one per bin of width
@@ -186,11 +186,18 @@ class WaveFlow:
     components: int
     water_depth: float | None
 
-    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any) -> tuple[Any, ...]:
-        """NED water velocity (m/s) and its time derivative (m/s^2) at time ``t`` and position (x, y, z)."""
+    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
+             zdot: Any = None) -> tuple[Any, ...]:
+        """NED water velocity (m/s) at time ``t`` and position (x, y, z), and its rate of change (m/s^2).
+
+        The rate is the derivative along the path of a vehicle moving at ``(xdot, ydot, zdot)`` (NED, m/s):
+        ``dv/dt + (xdot d/dx + ydot d/dy + zdot d/dz) v``; without the velocity it is the local ``dv/dt``.
+        """
         st = self.state
         cb, sb = ops.cos(st[0]), ops.sin(st[0])
         along = x * cb + y * sb
+        moving = xdot is not None
+        along_rate = (xdot * cb + ydot * sb) if moving else 0.0
         depth = ops.maximum(z, 0.0)
         h = self.water_depth
         if h is not None:
@@ -210,8 +217,13 @@ class WaveFlow:
             aw = a * w
             vh = vh + aw * c_z * c
             vd = vd - aw * s_z * s
-            ah = ah + aw * w * c_z * s
-            ad = ad + aw * w * s_z * c
+            if moving:  # d theta/dt along the path, and dC/dz = -k S, dS/dz = -k C
+                theta_rate = k * along_rate - w
+                ah = ah + aw * (-k * zdot * s_z * c - c_z * s * theta_rate)
+                ad = ad - aw * (-k * zdot * c_z * s + s_z * c * theta_rate)
+            else:
+                ah = ah + aw * w * c_z * s
+                ad = ad + aw * w * s_z * c
         return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
 
 
