@@ -1,0 +1,108 @@
+"""Calibrate the scenario levels: NMPC and LOS/PID at every level of every task, on the same seeds.
+
+    python benchmarks/calibrate_levels.py [--episodes 10] [--controllers pid,mpc] [--tasks waypoint,...]
+        [--levels nominal,moderate,hard,extreme] [--seed 0] [--json FILE]
+
+Every cell is scored by :func:`agents.evaluate.run_episodes` (episode i on seed ``seed + i``; the same seeds at
+every level, so the start poses and references are the same). Prints, per task and controller, the success rate
+and the task error (mean of the episodes' ``rms_<error>`` metric: Waypoint distance, PathFollowing cross-track,
+DepthHeading depth, StationKeeping distance) at each level, then checks the issue's two criteria:
+
+* ordered: for each controller, success never rises and the task error never falls from one level to the next
+  (within the sampling noise of a success rate: one episode);
+* bites: at ``extreme`` the nominal-model NMPC has success <= 80 % or a task error >= 3x its nominal value.
+
+The MPC is the default controller (nominal coefficients, navigation filter when the level has navigation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import sys
+import time
+
+import numpy as np
+
+import auv_env
+from agents.evaluate import make_controller, run_episodes
+from auv_env.scenarios import LEVELS
+
+TASK_IDS = {"waypoint": "auv_env/Waypoint-v0", "path_following": "auv_env/PathFollowing-v0",
+            "depth_heading": "auv_env/DepthHeading-v0", "station_keeping": "auv_env/StationKeeping-v0"}
+TASK_ERROR = {"waypoint": "rms_distance", "path_following": "rms_cross_track", "depth_heading": "rms_depth",
+              "station_keeping": "rms_distance"}
+
+
+def run_cell(controller: str, task: str, level: str, episodes: int, seed: int) -> dict:
+    """Success rate, mean task error and failures of one (controller, task, level) cell."""
+    env = auv_env.make(TASK_IDS[task], scenario=level)
+    ctrl = make_controller(controller, env)
+    start = time.perf_counter()
+    rows = run_episodes(ctrl, env, episodes, seed)["rows"]
+    env.close()
+    errors = np.array([r[TASK_ERROR[task]] for r in rows])
+    return {"controller": controller, "task": task, "level": level, "episodes": episodes,
+            "success": float(np.mean([r["success"] for r in rows])), "error": float(np.mean(errors)),
+            "error_std": float(np.std(errors)), "failed": float(np.mean([r["failed"] for r in rows])),
+            "wall_s": time.perf_counter() - start}
+
+
+def check(cells: list[dict], episodes: int) -> list[str]:
+    """The issue's ordering and biting criteria; returns the violations (empty: all met)."""
+    problems = []
+    slack = 1.0 / episodes + 1e-9
+    by_key = {(c["controller"], c["task"], c["level"]): c for c in cells}
+    for (ctrl, task) in sorted({(c["controller"], c["task"]) for c in cells}):
+        levels = [lv for lv in LEVELS if (ctrl, task, lv) in by_key]
+        for a, b in itertools.pairwise(levels):
+            ca, cb = by_key[(ctrl, task, a)], by_key[(ctrl, task, b)]
+            if cb["success"] > ca["success"] + slack:
+                problems.append(f"{ctrl} {task}: success rises {a} -> {b} ({ca['success']:.0%} -> {cb['success']:.0%})")
+            if cb["error"] < ca["error"] * 0.95:
+                problems.append(f"{ctrl} {task}: error falls {a} -> {b} ({ca['error']:.3g} -> {cb['error']:.3g})")
+        if ctrl == "mpc" and "nominal" in levels and "extreme" in levels:
+            nom, ext = by_key[(ctrl, task, "nominal")], by_key[(ctrl, task, "extreme")]
+            if not (ext["success"] <= 0.8 or ext["error"] >= 3.0 * nom["error"]):
+                problems.append(f"mpc {task}: extreme does not bite (success {ext['success']:.0%}, error "
+                                f"{ext['error']:.3g} vs nominal {nom['error']:.3g})")
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--controllers", default="pid,mpc")
+    parser.add_argument("--tasks", default=",".join(TASK_IDS))
+    parser.add_argument("--levels", default=",".join(LEVELS))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--json", help="write the cells to this JSON file")
+    args = parser.parse_args(argv)
+    tasks, levels = args.tasks.split(","), args.levels.split(",")
+    bad = [t for t in tasks if t not in TASK_IDS] + [lv for lv in levels if lv not in LEVELS]
+    if bad or args.episodes < 1:
+        print(f"error: unknown task/level {bad} or --episodes < 1", file=sys.stderr)
+        return 2
+    cells = []
+    print("| task | controller | " + " | ".join(levels) + " |")
+    print("| --- | --- |" + " --- |" * len(levels))
+    for task in tasks:
+        for ctrl in args.controllers.split(","):
+            row = [run_cell(ctrl, task, level, args.episodes, args.seed) for level in levels]
+            cells += row
+            text = " | ".join(f"{c['success']:.0%} / {c['error']:.2f}" for c in row)
+            print(f"| {task} | {ctrl} | {text} |", flush=True)
+    print(f"\ncells: success / mean {', '.join(f'{t}: {e}' for t, e in TASK_ERROR.items() if t in tasks)}; "
+          f"{args.episodes} episodes each, seeds {args.seed}..{args.seed + args.episodes - 1}")
+    problems = check(cells, args.episodes)
+    print("criteria: " + ("all met" if not problems else "; ".join(problems)))
+    if args.json:
+        with open(args.json, "x") as fh:
+            json.dump({"cells": cells, "problems": problems}, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
