@@ -1,0 +1,236 @@
+"""Running a study: episodes in parallel (a local process pool or Ray), results into the store as they arrive.
+
+Each task is one episode: the worker builds (once per worker process, cached by controller spec + env config) the
+env and the controller, calls :func:`agents.evaluate.run_episodes` for the one seed, and returns the row. Only the
+main process writes the store, one committed row per episode, so a kill at any moment loses at most the episodes in
+flight, and ``--resume`` runs exactly the episodes that are not stored.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import math
+import os
+import socket
+import sys
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.evaluate import UsageError, load_user_policy, make_controller, make_env, run_episodes
+from agents.study.spec import SCHEMA_VERSION, Study, StudyError
+from agents.study.store import DB_NAME, Store
+
+CACHE_SIZE = 32  # (env, controller) pairs kept per worker; a study cycles through its cells in order
+_CACHE: collections.OrderedDict[str, tuple[Any, Any]] = collections.OrderedDict()
+
+
+def _cache_key(task: dict[str, Any]) -> str:
+    return json.dumps([task["controller"], task["env_id"], task["env_kwargs"], task["max_episode_steps"]],
+                      sort_keys=True)
+
+
+def _build(task: dict[str, Any]) -> tuple[Any, Any]:
+    """The env and controller of a task, built once per worker process and reused across episodes."""
+    key = _cache_key(task)
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key]
+    env = make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"])
+    spec = task["controller"]
+    if spec["kind"] == "policy":
+        controller = load_user_policy(spec["path"], env)
+    else:
+        controller = make_controller(spec["kind"], env, **spec["options"])
+    _CACHE[key] = (env, controller)
+    while len(_CACHE) > CACHE_SIZE:
+        _, (old_env, _) = _CACHE.popitem(last=False)
+        old_env.close()
+    return env, controller
+
+
+def run_task(task: dict[str, Any]) -> dict[str, Any]:
+    """Run one episode (``task`` from :meth:`Study.tasks`); returns the key, the row and the solve times."""
+    env, controller = _build(task)
+    result = run_episodes(controller, env, 1, task["seed"])
+    row = result["rows"][0]
+    row["episode"] = task["episode"]
+    row["dt"] = float(env.unwrapped.simulation.dt)
+    solve_times = result["solve_times"][0] if result["solve_times"] else None
+    return {"key": task["key"], "env_id": task["env_id"], "row": row, "solve_times": solve_times,
+            "worker": f"{socket.gethostname()}:{os.getpid()}"}
+
+
+# -- preflight ------------------------------------------------------------------------------------------------
+def preflight(study: Study) -> None:
+    """Build every env config once and load every trained policy once: bad input fails before any episode."""
+    seen: set[str] = set()
+    policies: dict[str, Any] = {}
+    for cell in study.cells():
+        key = json.dumps([cell.env.id, cell.env_kwargs, cell.env.max_episode_steps], sort_keys=True)
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            env = make_env(cell.env.id, cell.env_kwargs, cell.env.max_episode_steps)
+        except UsageError as exc:
+            raise StudyError(f"{cell.label}: {exc}") from None
+        ctrl = cell.controller
+        if ctrl.kind == "policy" and ctrl.name not in policies:
+            policies[ctrl.name] = load_user_policy(ctrl.path, env)
+        env.close()
+
+
+# -- the output folder ----------------------------------------------------------------------------------------
+def open_study_folder(study: Study, out: str | Path, resume: bool) -> Store:
+    """Check the folder (refusing another study, a non-study folder, or a rerun without --resume), then open it."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {str(out)!r} is a file; give a folder")
+    db = out / DB_NAME
+    if db.exists():
+        store = Store(out)
+        info = store.study_info()
+        if info.get("hash") != study.hash:
+            store.close()
+            raise UsageError(f"--out {str(out)!r} holds another study ({info.get('name', '?')!r}, hash "
+                             f"{info.get('hash', '?')}; this one is {study.hash}); choose a new folder")
+        if not resume:
+            store.close()
+            raise UsageError(f"--out {str(out)!r} already holds this study; add --resume to continue it")
+        return store
+    if out.exists() and any(out.iterdir()):
+        raise UsageError(f"--out {str(out)!r} exists and is not a study folder; refusing to write into it")
+    if resume:
+        print(f"note: {out} holds no study yet; starting it", file=sys.stderr)
+    out.mkdir(parents=True, exist_ok=True)
+    store = Store(out)
+    store.set_study(study.canonical(), study.hash, SCHEMA_VERSION)
+    return store
+
+
+# -- backends -------------------------------------------------------------------------------------------------
+def _local_results(tasks: list[dict[str, Any]], workers: int) -> Iterator[dict[str, Any]]:
+    """Results as they finish on a spawned process pool, at most 2 x workers tasks in flight."""
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        pending = iter(tasks)
+        running = set()
+        try:
+            for task in pending:
+                running.add(pool.submit(run_task, task))
+                if len(running) >= 2 * workers:
+                    break
+            while running:
+                done, running = wait(running, return_when=FIRST_COMPLETED)
+                for future in done:
+                    yield future.result()
+                    task = next(pending, None)
+                    if task is not None:
+                        running.add(pool.submit(run_task, task))
+        finally:
+            for future in running:
+                future.cancel()
+
+
+def _ray_results(tasks: list[dict[str, Any]], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+    """The same tasks as Ray remote functions (``ray.init()`` locally, or the cluster at ``address``)."""
+    try:
+        import ray
+    except ImportError:
+        raise UsageError("--backend ray needs Ray: pip install -e \".[ray]\"") from None
+    started = not ray.is_initialized()
+    if started:
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    remote = ray.remote(num_cpus=1)(run_task)
+    limit = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
+    try:
+        pending = iter(tasks)
+        running = [remote.remote(t) for _, t in zip(range(limit), pending)]
+        while running:
+            done, running = ray.wait(running, num_returns=1)
+            for ref in done:
+                yield ray.get(ref)
+                task = next(pending, None)
+                if task is not None:
+                    running.append(remote.remote(task))
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# -- the study ------------------------------------------------------------------------------------------------
+def _cell_summary(label: str, rows: list[dict[str, Any]]) -> str:
+    n = len(rows)
+    successes = int(sum(r["success"] >= 0.5 for r in rows))
+    parts = [f"{label}: success {successes}/{n}"]
+    for name in sorted(rows[0]):
+        if name.startswith("rms_"):
+            values = np.array([r[name] for r in rows], dtype=float)
+            values = values[np.isfinite(values)]
+            if values.size:
+                parts.append(f"{name} median {np.median(values):.3g}")
+    parts.append(f"{np.mean([r['wall_time'] for r in rows]):.2f} s/episode")
+    return ", ".join(parts)
+
+
+def run_study(study: Study, out: str | Path, backend: str = "local", workers: int | None = None,
+              ray_address: str | None = None, resume: bool = False, progress: bool = True,
+              log: Callable[[str], None] | None = None) -> dict[str, int]:
+    """Run every episode of ``study`` not yet stored in ``out``; returns counts (total, stored_before, ran)."""
+    if backend not in ("local", "ray"):
+        raise UsageError(f"--backend must be local or ray, got {backend!r}")
+    workers = workers or os.cpu_count() or 1
+    if workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {workers}")
+    if ray_address and backend != "ray":
+        raise UsageError("--ray-address needs --backend ray")
+    if (Path(out) / DB_NAME).exists():
+        open_study_folder(study, out, resume).close()  # refuse another study before the (slower) preflight
+    preflight(study)
+    store = open_study_folder(study, out, resume)
+    tasks = study.tasks()
+    done = store.done_keys()
+    todo = [t for t in tasks if tuple(t["key"]) not in done]
+    counts = {"total": len(tasks), "stored_before": len(tasks) - len(todo), "ran": 0}
+    from tqdm import tqdm
+
+    write = log or tqdm.write
+    if not todo:
+        write(f"nothing to do: all {len(tasks)} episodes of study {study.name!r} are stored in {out}")
+        store.close()
+        return counts
+    remaining = collections.Counter(tuple(t["key"][:5]) for t in todo)
+    results = _ray_results(todo, workers, ray_address) if backend == "ray" else _local_results(todo, workers)
+    bar = tqdm(total=len(tasks), initial=counts["stored_before"], unit="ep", disable=not progress,
+               desc=study.name, dynamic_ncols=True, smoothing=0.05)
+    try:
+        for result in results:
+            key = tuple(result["key"])
+            store.add(key, result["env_id"], result["row"], result["solve_times"], result["worker"])
+            counts["ran"] += 1
+            bar.update(1)
+            cell = key[:5]
+            remaining[cell] -= 1
+            if remaining[cell] == 0:
+                stored = store.rows(cell)
+                label = " | ".join(c for c in cell[:3]) + (f" {cell[3]}={cell[4]}" if cell[3] else "")
+                write(_cell_summary(label, stored))
+    finally:
+        bar.close()
+        store.close()
+    return counts
+
+
+def describe_counts(counts: dict[str, int]) -> str:
+    """One line for the end of a run."""
+    share = counts["ran"] / counts["total"] if counts["total"] else math.nan
+    return (f"{counts['ran']} episodes run ({share:.0%} of {counts['total']}); "
+            f"{counts['stored_before']} were already stored")
