@@ -43,15 +43,6 @@ class UsageError(ValueError):
     """A user mistake (bad argument, unreadable file); the CLIs print it as one ``error:`` line."""
 
 
-def _runs() -> Any:
-    """The run-folder helpers (``agents.runs``; ``agents.training`` before they moved there)."""
-    try:
-        import agents.runs as runs
-    except ImportError:  # pragma: no cover - until agents/runs.py lands
-        import agents.training as runs
-    return runs
-
-
 def set_env_path(kwargs: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
     """A copy of ``kwargs`` with ``key`` set to ``value``; a dotted key sets a nested entry.
 
@@ -91,7 +82,9 @@ def make_controller(spec: str, env: Any, **options: Any) -> Any:
         return LOSPIDController(env, **options)
     if options:
         raise UsageError(f"controller {spec!r}: a trained policy takes no options, got {sorted(options)}")
-    return _runs().load_policy(spec, env)
+    from agents.runs import load_policy
+
+    return load_policy(spec, env)
 
 
 def check_policy_path(spec: str) -> Path:
@@ -130,9 +123,13 @@ def policy_environment(spec: str) -> tuple[str, dict[str, Any]] | None:
     folder = path if path.is_dir() else path.parent
     if spec in ("mpc", "pid") or not (folder / "config.yaml").is_file():
         return None
+    from agents.runs import run_environment
+
     try:
-        return _runs().run_environment(folder)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError, AttributeError) as exc:
+        return run_environment(folder)
+    except ValueError as exc:  # agents.runs.ConfigError names the file
+        raise UsageError(str(exc)) from None
+    except (OSError, KeyError, TypeError, AttributeError) as exc:
         raise UsageError(f"{folder / 'config.yaml'}: not a readable run config ({type(exc).__name__}: {exc})") \
             from None
 
@@ -409,7 +406,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return _run(argv)
     except UsageError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print("error: " + " ".join(str(exc).split()), file=sys.stderr)  # one line
         return 2
 
 
