@@ -1,9 +1,11 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
+import agents
 import auv_env
 from agents.training import ConfigError, load_config, load_policy, parse_overrides, train
 from train import main as train_main
@@ -50,15 +52,16 @@ def test_off_policy_smoke_every_env(tmp_path, algo, env_id):
 
 
 def test_best_model_is_paired_with_its_normalizer(tmp_path):
-    import pickle
-
+    # VecNormalize counts every observation it saw: 1e-4 + n_envs (first reset) + one per env step. The best
+    # model's statistics must be those of the step of the best evaluation (first maximum), the final ones those
+    # of the last step.
     folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v0", 256)
-    with (folder / "vecnormalize_best.pkl").open("rb") as handle:
-        best = pickle.load(handle)
-    policy = load_policy(folder, which="best")
-    np.testing.assert_array_equal(policy.normalizer.obs_rms.mean, best.obs_rms.mean)
-    final = load_policy(folder, which="final")
-    assert not np.array_equal(final.normalizer.obs_rms.mean, best.obs_rms.mean)  # stats moved on after the best
+    history = np.load(folder / "evaluations.npz")
+    best_step = history["timesteps"][int(np.argmax(history["results"].mean(axis=1)))]
+    best = load_policy(folder, which="best").normalizer.obs_rms.count
+    final = load_policy(folder, which="final").normalizer.obs_rms.count
+    assert best == pytest.approx(1e-4 + 2 + best_step)
+    assert final == pytest.approx(1e-4 + 2 + 256)
 
 
 def test_resume_continues_the_timestep_counter(tmp_path):
@@ -78,9 +81,12 @@ def test_same_seed_same_first_rollout(tmp_path):
 
 
 def test_config_resolution_is_deterministic_and_validated(tmp_path):
+    shipped = yaml.safe_load((Path(agents.__file__).parent / "configs" / "ppo.yaml").read_text())
     c1 = load_config("ppo", "auv_env/DepthHeading-v0")
-    c2 = load_config("ppo", "auv_env/DepthHeading-v0")
-    assert c1 == c2 and c1["gamma"] == 0.98 and c1["n_envs"] == 16  # env entry over the default
+    assert c1 == {**shipped["default"], **shipped["auv_env/DepthHeading-v0"]}  # env entry over the default
+    assert c1["gamma"] == 0.98 != shipped["default"]["gamma"]
+    c1["policy_kwargs"]["net_arch"].append(7)  # resolving returns copies: the next call is unaffected
+    assert load_config("ppo", "auv_env/DepthHeading-v0")["policy_kwargs"] == shipped["default"]["policy_kwargs"]
     assert load_config("ppo", "auv_env/Waypoint-v0", overrides={"learning_rate": "lin_1e-3"})["learning_rate"] == \
         "lin_1e-3"
     with pytest.raises(ConfigError, match=r"unknown key.*learning_rat\b"):
@@ -109,3 +115,155 @@ def test_run_records_environment_and_randomization(tmp_path):
     config = yaml.safe_load((folder / "config.yaml").read_text())
     assert config["environment"]["randomization"]["coefficients"]["X_u"] == {"relative_uniform": 0.2}
     assert json.loads((folder / "randomization.json").read_text())["coefficients"]["N_rr"]
+
+
+# -- NativeVecEnv --------------------------------------------------------------------------------------------
+def _native_rollout(seed, steps=25, n=3, env_id="auv_env/Waypoint-v0"):
+    from agents.training import NativeVecEnv
+
+    venv = NativeVecEnv(env_id, n, seed, time_limit=7)
+    actions = np.random.default_rng(1).uniform(-1, 1, (steps, n, 3)).astype(np.float32)
+    out = [venv.reset()]
+    infos = []
+    for a in actions:
+        venv.step_async(a)
+        obs, reward, done, info = venv.step_wait()
+        out.append((obs, reward, done))
+        infos.append(info)
+    return actions, out, infos
+
+
+def test_native_vec_env_terminal_observation_is_the_final_observation():
+    # Sub-env i seeded s + i equals a single env reset with seed s + i, across autoresets: the terminal
+    # observation is the single env's last observation of the episode, the returned one its next reset's.
+    seed, n = 11, 3
+    actions, out, infos = _native_rollout(seed, n=n)
+    for i in range(n):
+        env = auv_env.make("auv_env/Waypoint-v0", time_limit=7)
+        obs, _ = env.reset(seed=seed + i)
+        np.testing.assert_array_equal(out[0][i], obs)
+        ends = 0
+        for t, a in enumerate(actions):
+            obs, reward, terminated, truncated, _ = env.step(a[i])
+            vec_obs, vec_reward, vec_done = out[t + 1]
+            assert vec_reward[i] == pytest.approx(reward, rel=1e-6) and vec_done[i] == (terminated or truncated)
+            if terminated or truncated:
+                ends += 1
+                np.testing.assert_array_equal(infos[t][i]["terminal_observation"], obs)
+                assert infos[t][i]["TimeLimit.truncated"] == (truncated and not terminated)
+                obs, _ = env.reset()
+            else:
+                assert "terminal_observation" not in infos[t][i]
+            np.testing.assert_array_equal(vec_obs[i], obs)
+        assert ends >= 3  # 25 steps with a 7-step limit cross several autoresets
+
+
+def test_native_vec_env_seeding():
+    _, a, _ = _native_rollout(5)
+    _, b, _ = _native_rollout(5)
+    _, c, _ = _native_rollout(6)
+    np.testing.assert_array_equal(a[0], b[0])
+    for (oa, ra, da), (ob, rb, db) in zip(a[1:], b[1:]):
+        np.testing.assert_array_equal(oa, ob)
+        np.testing.assert_array_equal(ra, rb)
+        np.testing.assert_array_equal(da, db)
+    assert not np.array_equal(a[0], c[0])
+
+
+# -- memory: frame stacking, recurrent PPO --------------------------------------------------------------------
+def test_frame_stack_is_saved_and_applied_at_evaluation(tmp_path):
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecFrameStack, VecNormalize
+
+    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "frame_stack": 3}, timesteps=128, n_envs=2,
+                   seed=3, run_dir=str(tmp_path / "fs"), baselines=(), eval_episodes=1, progress_bar=False,
+                   env_overrides={"time_limit": 40})
+    assert yaml.safe_load((folder / "config.yaml").read_text())["hyperparameters"]["frame_stack"] == 3
+    policy = load_policy(folder, which="final")
+    assert policy.frame_stack == 3 and policy.model.observation_space.shape == (45,)
+    # reference: the training wrappers themselves (SB3 VecFrameStack over VecNormalize) feeding the bare model
+    norm = VecNormalize(DummyVecEnv([lambda: auv_env.make("auv_env/Waypoint-v0", time_limit=40)]), training=False,
+                        norm_reward=False)
+    norm.obs_rms = policy.normalizer.obs_rms
+    ref_env = VecFrameStack(norm, 3)
+    ref_env.seed(4)
+    stacked = ref_env.reset()
+    single = auv_env.make("auv_env/Waypoint-v0", time_limit=40)
+    obs, _ = single.reset(seed=4)
+    start, ends = True, 0
+    for _ in range(50):  # crosses an episode end: the stack restarts in both
+        action, _ = policy.predict(obs, episode_start=np.array([start]))
+        np.testing.assert_allclose(action, policy.model.predict(stacked, deterministic=True)[0][0], rtol=1e-6)
+        stacked, _, done, _ = ref_env.step(action[None])
+        obs, _, terminated, truncated, _ = single.step(action)
+        start = terminated or truncated
+        if start:
+            ends += 1
+            obs, _ = single.reset()
+    assert ends >= 1
+
+
+def test_recurrent_ppo_carries_and_resets_its_state(tmp_path):
+    from agents.evaluate import run_episodes
+
+    folder = train("recurrent_ppo", "auv_env/Waypoint-v0",
+                   overrides={"n_steps": 32, "batch_size": 32, "n_epochs": 1, "eval_freq": 64,
+                              "policy_kwargs": {"net_arch": [16], "lstm_hidden_size": 8}},
+                   timesteps=64, n_envs=2, seed=3, run_dir=str(tmp_path / "lstm"), baselines=(), eval_episodes=1,
+                   progress_bar=False, env_overrides={"time_limit": 20})
+    policy = load_policy(folder)
+    assert policy.recurrent
+    env = auv_env.make("auv_env/Waypoint-v0", time_limit=20)
+    obs, _ = env.reset(seed=0)
+    a0, s0 = policy.predict(obs, episode_start=np.array([True]))
+    a1, s1 = policy.predict(obs, episode_start=np.array([False]))
+    assert not np.array_equal(s0[0], s1[0])  # the LSTM state moved on, kept between calls
+    a2, _ = policy.predict(obs, episode_start=np.array([True]))
+    np.testing.assert_array_equal(a0, a2)  # a new episode starts from the zero state
+    # the model's own predict with the state carried by hand agrees
+    _, s = policy.model.predict(policy.normalizer.normalize_obs(obs), state=None, episode_start=np.array([True]))
+    ref, _ = policy.model.predict(policy.normalizer.normalize_obs(obs), state=s, episode_start=np.array([False]),
+                                  deterministic=True)
+    np.testing.assert_array_equal(a1, ref)
+    rows = run_episodes(policy, env, 2, 0)["rows"]  # THE evaluation routine drives it
+    assert [r["seed"] for r in rows] == [0, 1]
+
+
+# -- scenarios and curricula ----------------------------------------------------------------------------------
+def _scenario_supported():
+    import inspect
+
+    import auv_env.env
+
+    return "scenario" in inspect.signature(auv_env.env.AUVEnv.__init__).parameters
+
+
+def test_scenario_option_reaches_the_env(tmp_path):
+    if not _scenario_supported():
+        pytest.skip("the env does not accept scenario= yet")
+    run = train("ppo", "auv_env/Waypoint-v0", overrides=TINY, timesteps=64, n_envs=2, seed=3,
+                run_dir=str(tmp_path / "moderate"), baselines=(), eval_episodes=1, progress_bar=False,
+                env_overrides={"time_limit": 40, "scenario": "moderate"})
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["hyperparameters"]["env_kwargs"]["scenario"] == "moderate"
+    assert config["environment"]["scenario"]
+
+
+def test_curriculum_trains_in_stages_and_carries_the_normalizer(tmp_path):
+    curriculum = [{"env_kwargs": {"perturbation": 0.0}, "until": 128}, {"env_kwargs": {"perturbation": 0.3}}]
+    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "curriculum": curriculum}, timesteps=256,
+                   n_envs=2, seed=3, run_dir=str(tmp_path / "cur"), baselines=(), eval_episodes=1,
+                   progress_bar=False, env_overrides={"time_limit": 40})
+    meta = json.loads((folder / "meta.json").read_text())
+    assert [(s["start"], s["end"], s.get("completed")) for s in meta["curriculum"]] == [(0, 128, True),
+                                                                                        (128, 256, True)]
+    # one normaliser throughout: it counted every observation of both stages (1e-4 + 2 per reset + 1 per step)
+    count = load_policy(folder, which="final").normalizer.obs_rms.count
+    assert count == pytest.approx(1e-4 + 2 + 128 + 2 + 128)
+    from agents.runs import run_environment
+
+    assert run_environment(folder)[1]["perturbation"] == 0.3  # evaluated on the last stage's env
+    with pytest.raises(ConfigError, match="until"):
+        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": [{"level": "hard", "until": 0},
+                                                                             {"level": "extreme"}]})
+    with pytest.raises(ConfigError, match="last curriculum stage"):
+        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": [{"level": "hard", "until": 5}]})
