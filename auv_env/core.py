@@ -10,6 +10,7 @@ physics, the thruster model, the disturbance processes or the rewards.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -17,9 +18,10 @@ from typing import Any
 import numpy as np
 
 import coefficients as coefficient_sets
+from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 from auv_env.physics.disturbances import Process, make_current, make_sway_disturbance
-from auv_env.physics.thrusters import ThrusterLayout, layout_from_config
+from auv_env.physics.thrusters import ThrusterLayout, ThrusterModel, layout_from_config
 from auv_env.scenarios.randomization import Randomization
 from auv_env.tasks.base import ObservationSpec, Task
 from coefficients import CoefficientSet
@@ -27,7 +29,13 @@ from coefficients import CoefficientSet
 ACTION_MODES = ("wrench", "thrusters")
 #: Per-step normal draws are taken from the episode's generator in blocks of this many steps.
 NOISE_BLOCK = 128
-_SAT_TOL = 1e-9
+#: A body speed (m/s) or yaw rate (rad/s) beyond this is a numerical runaway, not motion of this vehicle (top speed
+#: ~1 m/s); the step that produces it (or a non-finite value) ends the episode as ``"diverged"``.
+RUNAWAY_SPEED = 25.0
+#: Reward of the step on which the simulation diverged (replaces whatever the diverged state would give).
+DIVERGED_PENALTY = -100.0
+#: ``info["failure"]`` values, indexed by the failure code the simulation keeps per vehicle.
+FAILURE_NAMES = ("", "broached", "too_deep", "task", "diverged")
 
 COMMON_OBSERVATION: tuple[ObservationSpec, ...] = (
     ObservationSpec("surge_speed", "u, body surge velocity over ground", "m/s", 5.0),
@@ -70,7 +78,7 @@ class Episode:
 class SimState:
     """Per-episode mutable state of one vehicle (floats) or N vehicles (arrays), owned by an env."""
 
-    __slots__ = ("control_energy", "current", "disturbance", "failed", "forces", "path_length", "progress",
+    __slots__ = ("control_energy", "current", "disturbance", "failed", "failure", "forces", "path_length", "progress",
                  "reached", "saturated_time", "squared_errors", "state", "steps", "t", "thruster_energy",
                  "time_to_goal")
 
@@ -89,16 +97,18 @@ class SimState:
         self.squared_errors: tuple[Any, ...] = (0.0,) * n_errors
         self.reached: Any = False
         self.failed: Any = False
+        self.failure: Any = 0  # index into FAILURE_NAMES of the first failure
         self.time_to_goal: Any = math.nan
 
 
 class StepResult:
     """Outputs of one generic step (components)."""
 
-    __slots__ = ("current", "disturbance", "failed", "observation", "reward", "success", "tau", "terminated")
+    __slots__ = ("current", "disturbance", "diverged", "failed", "observation", "reward", "success", "tau",
+                 "terminated")
 
     def __init__(self, observation: list[Any], reward: Any, terminated: Any, success: Any, failed: Any,
-                 tau: tuple[Any, ...], disturbance: Any, current: Any) -> None:
+                 tau: tuple[Any, ...], disturbance: Any, current: Any, diverged: Any = False) -> None:
         self.observation = observation
         self.reward = reward
         self.terminated = terminated
@@ -107,17 +117,7 @@ class StepResult:
         self.tau = tau
         self.disturbance = disturbance
         self.current = current
-
-
-def _matvec(sparse_rows: tuple[tuple[tuple[int, float], ...], ...], vec: Sequence[Any]) -> tuple[Any, ...]:
-    """``M @ vec`` for a matrix given by its non-zero entries per row (generic over the backend)."""
-    out = []
-    for row in sparse_rows:
-        acc = 0.0
-        for i, m in row:
-            acc = acc + m * vec[i]
-        out.append(acc)
-    return tuple(out)
+        self.diverged = diverged
 
 
 class Simulation:
@@ -131,7 +131,9 @@ class Simulation:
         disturbance: Sway-disturbance process spec (see :mod:`auv_env.physics.disturbances`).
         current: Ocean-current process spec.
         dt: Control period (s).
-        substeps: RK4 steps per control period.
+        substeps: Minimum number of RK4 sub-steps per control period; more are taken where the state is stiff
+            (:func:`auv_env.physics.dynamics.substeps_for`), so that every step meets
+            :data:`auv_env.physics.dynamics.RK4_TOLERANCE`.
         action_mode: ``"wrench"`` or ``"thrusters"``.
         thruster_lag: Apply each thruster's first-order lag.
         thrusters: Thruster layout (None: the default layout).
@@ -186,39 +188,29 @@ class Simulation:
 
     # -- constants -----------------------------------------------------------------------------
     def _prepare_thruster_constants(self) -> None:
-        layout = self.layout
-        self.B_rows = tuple(tuple(float(v) for v in row) for row in layout.allocation_matrix)
-        self.B_sparse = tuple(tuple((i, b) for i, b in enumerate(row) if b != 0.0) for row in self.B_rows)
-        self.P_rows = tuple(tuple(float(v) for v in row) for row in layout.pseudo_inverse)
-        self.P_sparse = tuple(tuple((j, p) for j, p in enumerate(row) if abs(p) > 1e-14) for row in self.P_rows)
-        self.f_max = tuple(float(v) for v in layout.max_forces)
-        self.f_min = tuple(float(v) for v in layout.min_forces)
-        pos, neg = layout.wrench_limits
-        self.thrust_scales = tuple((-1.0 / lo, 1.0 / hi) for lo, hi in zip(self.f_min, self.f_max))
-        self.sat_min = tuple(lo * (1.0 - _SAT_TOL) for lo in self.f_min)  # "at the limit", within rounding
-        self.sat_max = tuple(hi * (1.0 - _SAT_TOL) for hi in self.f_max)
-        self.symmetric_thrust = all(-lo == hi for lo, hi in zip(self.f_min, self.f_max))
-        self.tau_pos = tuple(float(v) for v in pos)
-        self.tau_neg = tuple(float(v) for v in neg)
-        self.symmetric_wrench = self.tau_pos == self.tau_neg
-        self.P_scaled_sparse = tuple(tuple((j, p * self.tau_pos[j]) for j, p in row) for row in self.P_sparse)
-        decay, average = [], []
-        for T in layout.time_constants.tolist():
-            if self.thruster_lag and T > 0:
-                a = math.exp(-self.dt / T)
-                decay.append(a)
-                average.append(T / self.dt * (1.0 - a))  # mean of the exponential response over the step
-            else:
-                decay.append(0.0)
-                average.append(0.0)
-        self.lag_decay, self.lag_average = tuple(decay), tuple(average)
-        self.lag_factors = tuple(zip(average, decay))
+        self.thruster_model = model = ThrusterModel(self.layout, self.action_mode, self.dt, self.thruster_lag)
+        self.thrust_scales, self.symmetric_thrust = model.thrust_scales, model.symmetric_thrust
+        self.prediction_substeps = self._prediction_substeps()
+
+    def _prediction_substeps(self) -> int:
+        """A fixed sub-step count meeting the accuracy bound over the nominal plant's operating envelope.
+
+        The envelope is every combination of the steady speeds each axis reaches at full authority (surge,
+        heave, yaw) and half the surge speed in sway, with 20 % margin, in still water; a model-based
+        controller predicts with it (its model is the nominal set, so the plant's adaptive rule is not needed).
+        """
+        c = self.nominal
+        pos, _ = self.layout.wrench_limits
+        u = dynamics.steady_speed(c.X_u, c.X_uu, float(pos[0]))
+        w = dynamics.steady_speed(c.Z_w, c.Z_ww, float(pos[1]) + abs(c.weight - c.buoyancy))
+        r = dynamics.steady_speed(c.N_r, c.N_rr, float(pos[2]))
+        envelope = (0.0, 0.0, 0.0, 0.0, 1.2 * u, 0.6 * u, 1.2 * w, 1.2 * r)
+        rate = dynamics.stiffness_bound(FLOAT_OPS, envelope, dynamics.model_parameters(c), None)
+        return dynamics.substeps_for(rate, self.dt, self.substeps)
 
     def wrench_to_action(self, tau: Sequence[float]) -> np.ndarray:
-        """The normalised wrench-mode action that requests ``tau`` (clipped to [-1, 1])."""
-        t = np.asarray(tau, dtype=float)
-        a = np.where(t >= 0, t / np.array(self.tau_pos), t / np.array(self.tau_neg))
-        return np.clip(a, -1.0, 1.0)
+        """The normalised action that requests ``tau`` (clipped to [-1, 1]; thrusters mode: allocated)."""
+        return self.thruster_model.action_from_wrench(tau)
 
     # -- per episode (scalar) --------------------------------------------------------------------
     def sample_episode(self, rng: np.random.Generator, coefficients: CoefficientSet | None = None) -> Episode:
@@ -243,27 +235,6 @@ class Simulation:
         return SimState(episode, self.layout.count, len(self.task.error_names))
 
     # -- per step (generic) ----------------------------------------------------------------------
-    def commanded_forces(self, ops: Any, action: Sequence[Any]) -> tuple[list[Any], Any]:
-        """Thruster force commands (limited) from a normalised action, and whether any is at a limit."""
-        f_min, f_max = self.f_min, self.f_max
-        if self.action_mode == "wrench":
-            if self.symmetric_wrench:  # B^+ diag(tau_max) a in one product
-                raw = _matvec(self.P_scaled_sparse, action)
-            else:
-                tau = [a * ops.where(a >= 0.0, p, n) for a, p, n in zip(action, self.tau_pos, self.tau_neg)]
-                raw = _matvec(self.P_sparse, tau)
-        elif self.symmetric_thrust:
-            raw = [a * hi for a, hi in zip(action, f_max)]
-        else:
-            raw = [a * ops.where(a >= 0.0, hi, -lo) for a, lo, hi in zip(action, f_min, f_max)]
-        saturated = False
-        forces = []
-        clip = ops.clip
-        for f, lo, hi, sat_lo, sat_hi in zip(raw, f_min, f_max, self.sat_min, self.sat_max):
-            saturated = saturated | (f >= sat_hi) | (f <= sat_lo)
-            forces.append(clip(f, lo, hi))
-        return forces, saturated
-
     def observation(self, ops: Any, sim: SimState, task_obs: list[Any], disturbance: Any,
                     current: Any) -> list[Any]:
         """Full observation components: common part, thrust levels, task part, optional disturbance."""
@@ -300,23 +271,30 @@ class Simulation:
              action: Sequence[Any], noise: Sequence[Any]) -> StepResult:
         """Advance ``sim`` by one control period under a (clipped, finite) normalised ``action``."""
         dt = self.dt
-        commanded, saturated = self.commanded_forces(ops, action)
-        if self.thruster_lag:
-            delivered = []
-            after = []
-            for f, c, (mean, decay) in zip(sim.forces, commanded, self.lag_factors):
-                gap = f - c
-                delivered.append(c + gap * mean)
-                after.append(c + gap * decay)
-            sim.forces = tuple(after)
-        else:
-            delivered = commanded
-            sim.forces = tuple(commanded)
-        tau = _matvec(self.B_sparse, delivered)
+        model = self.thruster_model
+        commanded, saturated = model.commanded_forces(ops, action)
+        delivered, after = model.respond(ops, sim.forces, commanded)
+        sim.forces = tuple(after)
+        tau = model.wrench(ops, delivered)
         d = self.disturbance.value(ops, sim.disturbance, sim.t)
         cur = self.current.value(ops, sim.current, sim.t)
         previous = sim.state
-        sim.state = s = dynamics.rk4_components(ops, previous, tau, params, dt, d, cur, ops.abs, self.substeps)
+        s = dynamics.integrate_components(ops, previous, tau, params, dt, d, cur, self.substeps)
+        # NaN compares False, so this also catches non-finite states; the diverged vehicle keeps its last state.
+        ok = (ops.abs(s[4]) + ops.abs(s[5]) + ops.abs(s[6]) + ops.abs(s[7])) < RUNAWAY_SPEED
+        if ops.batched:
+            diverged = ~ok
+            if diverged.any():
+                s = tuple(ops.where(ok, a, b) for a, b in zip(s, previous))
+                warnings.warn(f"auv_env: the simulation diverged in sub-environment(s) {np.flatnonzero(diverged)};"
+                              " those episodes end (info['failure'] == 'diverged')", RuntimeWarning, stacklevel=3)
+        else:
+            diverged = not ok
+            if diverged:
+                s = previous
+                warnings.warn("auv_env: the simulation diverged; the episode ends (info['failure'] == 'diverged')",
+                              RuntimeWarning, stacklevel=3)
+        sim.state = s
         k = self.n_sway_noise
         sim.disturbance = self.disturbance.step(ops, sim.disturbance, sim.t, dt, noise[:k])
         sim.current = self.current.step(ops, sim.current, sim.t, dt, noise[k:])
@@ -326,8 +304,9 @@ class Simulation:
         result = task.evaluate(ops, ref, sim.progress, s, t)
         sim.progress = result.progress
         z = s[2]
-        failed = result.failure | (z < 0.0) | (z > self.max_depth)
-        success = result.success
+        broached, too_deep = z < 0.0, z > self.max_depth
+        failed = result.failure | broached | too_deep | diverged
+        success = result.success & (diverged == False)  # noqa: E712 - Python bools and arrays alike
         terminated = failed | (success & task.success_terminates)
         action_sq = 0.0
         for a in action:
@@ -335,6 +314,9 @@ class Simulation:
         # bool * float is 0.0 or the value, on Python bools and numpy arrays alike
         reward = (result.reward - self.action_cost / len(action) * action_sq
                   + success * task.success_bonus - failed * task.failure_penalty)
+        reward = ops.where(diverged, DIVERGED_PENALTY, reward)
+        code = ops.where(diverged, 4, ops.where(broached, 1, ops.where(too_deep, 2, ops.where(failed, 3, 0))))
+        sim.failure = ops.where(sim.failed, sim.failure, code)
         # episode metrics
         dx, dy, dz = s[0] - previous[0], s[1] - previous[1], z - previous[2]
         sim.path_length = sim.path_length + ops.sqrt(dx * dx + dy * dy + dz * dz)
@@ -354,7 +336,7 @@ class Simulation:
         else:
             d_obs = cur_obs = None
         obs = self.observation(ops, sim, result.observation, d_obs, cur_obs)
-        return StepResult(obs, reward, terminated, success, failed, tau, d, cur)
+        return StepResult(obs, reward, terminated, success, failed, tau, d, cur, diverged)
 
     def episode_metrics(self, ops: Any, sim: SimState) -> dict[str, Any]:
         """Metrics of the episode so far (call at its end): success, time to goal, RMS errors, energy."""

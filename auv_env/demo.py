@@ -11,8 +11,9 @@ from pathlib import Path
 import numpy as np
 
 import coefficients
-from auv_env.physics.dynamics import STATE_DIM, rk4_step
-from auv_env.physics.thrusters import ThrusterLayout
+from auv_env.ops import FLOAT_OPS
+from auv_env.physics.dynamics import STATE_DIM, integrate
+from auv_env.physics.thrusters import ThrusterLayout, ThrusterModel
 
 
 def thrust_schedule(t: float) -> tuple[float, float, float]:
@@ -27,20 +28,23 @@ def thrust_schedule(t: float) -> tuple[float, float, float]:
 
 
 def simulate(coeffs: coefficients.CoefficientSet, duration: float = 120.0, dt: float = 0.05) -> dict[str, np.ndarray]:
-    """Open-loop rollout through the thruster layout (with lag). Returns time, state and tau arrays."""
-    layout = ThrusterLayout.default()
+    """Open-loop rollout through the env's thruster model (with lag). Returns time, state and tau arrays.
+
+    ``tau`` is the mean generalised force over each step - the one acting on the vehicle, as in the environments.
+    """
+    model = ThrusterModel(ThrusterLayout.default(), action_mode="thrusters", dt=dt, lag=True)
     steps = round(duration / dt)
     states = np.empty((steps + 1, STATE_DIM))
     taus = np.empty((steps, 3))
     state = (0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    forces = np.zeros(layout.count)
+    forces = [0.0] * model.count
     states[0] = state
     for k in range(steps):
-        commanded = layout.forces_from_commands(np.array(thrust_schedule(k * dt)))
-        forces = layout.lag(forces, commanded, dt)
-        tau = layout.wrench(forces)
+        commanded, _ = model.commanded_forces(FLOAT_OPS, thrust_schedule(k * dt))
+        delivered, forces = model.respond(FLOAT_OPS, forces, commanded)
+        tau = model.wrench(FLOAT_OPS, delivered)
         taus[k] = tau
-        state = rk4_step(state, tuple(tau), coeffs, dt)
+        state = integrate(state, tau, coeffs, dt)
         states[k + 1] = state
     return {"time": np.arange(steps + 1) * dt, "state": states, "tau": taus}
 

@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from auv_env.core import NOISE_BLOCK, Simulation, observation_spec
+from auv_env.core import FAILURE_NAMES, NOISE_BLOCK, Simulation, observation_spec
 from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 from auv_env.physics.thrusters import ThrusterLayout
@@ -85,6 +85,8 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     task_class: ClassVar[type[Task]] = Task
     default_current: ClassVar[Any] = None
     default_max_episode_steps: ClassVar[int] = 300
+    #: Most recent states kept for rendering (the track drawn in a frame).
+    render_history: ClassVar[int] = 5000
 
     def __init__(self, *, coefficients: Any = "hong2022", randomization: Any = None, perturbation: float | None = None,
                  disturbance: Any = "ou", current: Any = "default", dt: float = 0.2, substeps: int = 1,
@@ -110,6 +112,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / sim.dt))}
         self._episode = None
         self._sim_state = None
+        self._done = False
         self._figure = None
 
     @classmethod
@@ -187,6 +190,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         self._params = dynamics.model_parameters(self._episode.coefficients)
         self._noise = self._episode.noise.tolist() if self._episode.noise is not None else None
         self._noise_index = 0
+        self._done = False
         self._limit = self.time_limit
         self.tau = (0.0, 0.0, 0.0)
         self.sway_disturbance_value = sim.disturbance.value(FLOAT_OPS, self._sim_state.disturbance, 0.0)
@@ -214,6 +218,8 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Apply a normalised action for one control period."""
         self._require_reset()
+        if self._done:
+            raise RuntimeError("the episode has ended (terminated or truncated): call reset() before step()")
         a = self._action_values(action)
         noise: list[float] = []
         if self._noise is not None:
@@ -228,13 +234,18 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         terminated = bool(result.terminated)
         truncated = (not terminated) and sim_state.steps >= self._limit
         info: dict[str, Any] = {"coefficients": self._episode.coefficients}
+        if sim_state.failed:
+            info["failure"] = FAILURE_NAMES[sim_state.failure]
         if terminated or truncated:
+            self._done = True
             metrics = self.simulation.episode_metrics(FLOAT_OPS, sim_state)
             info["episode_metrics"] = metrics
             info["is_success"] = bool(metrics["success"])
         if self.render_mode is not None:
             self._history.append(sim_state.state)
             self._times.append(sim_state.t)
+            if len(self._history) > self.render_history:  # bounded memory over long episodes
+                del self._history[0], self._times[0]
             if self.render_mode == "human":
                 self.render()
         return np.array(result.observation, dtype=np.float32), float(result.reward), terminated, truncated, info

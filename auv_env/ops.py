@@ -105,6 +105,41 @@ class ArrayOps(_Bound):
         return np.zeros_like(np.asarray(x, dtype=float))
 
 
+class CasadiOps:
+    """Operations on CasADi symbols (``SX``/``MX``), for code shared with the NMPC's prediction model."""
+
+    batched = False
+
+    def __init__(self) -> None:
+        import casadi
+
+        self.cos, self.sin, self.sqrt, self.exp = casadi.cos, casadi.sin, casadi.sqrt, casadi.exp
+        self.atan2, self.abs = casadi.atan2, casadi.fabs
+        self.minimum, self.maximum = casadi.fmin, casadi.fmax
+        self.where = casadi.if_else
+        self.hypot = lambda a, b: casadi.sqrt(a * a + b * b)
+
+    def clip(self, x: Any, low: Any, high: Any) -> Any:
+        """``x`` limited to ``[low, high]``."""
+        return self.minimum(self.maximum(x, low), high)
+
+    @staticmethod
+    def zeros_like(x: Any) -> float:
+        """Zero (CasADi broadcasts scalars)."""
+        return 0.0
+
+
+_CASADI_OPS: CasadiOps | None = None
+
+
+def casadi_ops() -> CasadiOps:
+    """The shared :class:`CasadiOps` (built on first use: importing casadi is only needed by its users)."""
+    global _CASADI_OPS
+    if _CASADI_OPS is None:
+        _CASADI_OPS = CasadiOps()
+    return _CASADI_OPS
+
+
 FLOAT_OPS = FloatOps()
 TWO_PI = 2.0 * math.pi
 

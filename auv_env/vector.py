@@ -26,13 +26,13 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from auv_env.core import NOISE_BLOCK, Episode, SimState, Simulation
+from auv_env.core import FAILURE_NAMES, NOISE_BLOCK, Episode, SimState, Simulation
 from auv_env.env import AUVEnv, DepthHeadingEnv, PathFollowingEnv, StationKeepingEnv, WaypointEnv
 from auv_env.ops import ArrayOps
 from auv_env.physics import dynamics
 from coefficients import CoefficientSet
 
-_SIM_FIELDS = ("path_length", "control_energy", "thruster_energy", "saturated_time", "reached", "failed",
+_SIM_FIELDS = ("path_length", "control_energy", "thruster_energy", "saturated_time", "reached", "failed", "failure",
                "time_to_goal", "t", "steps")
 
 
@@ -276,6 +276,11 @@ class AUVVectorEnv(VectorEnv):
         self.tau = np.stack(np.broadcast_arrays(*result.tau), axis=1)
         info: dict[str, Any] = {}
         done = terminated | truncated
+        failed_now = terminated & np.asarray(st.failed, dtype=bool)
+        if failed_now.any():
+            info["failure"] = np.array([FAILURE_NAMES[int(c)] if f else "" for c, f in zip(st.failure, failed_now)],
+                                       dtype=object)
+            info["_failure"] = failed_now
         if done.any():
             metrics = sim.episode_metrics(ops, st)
             info["episode_metrics"] = {k: np.asarray(np.broadcast_to(v, (self.num_envs,))).copy()
@@ -299,8 +304,8 @@ class AUVVectorEnv(VectorEnv):
             else:
                 info["final_obs"] = np.array([final_obs[i] if d else None for i, d in enumerate(done)], dtype=object)
                 info["_final_obs"] = done.copy()
-                info["final_info"] = {k: v for k, v in info.items() if k in ("episode_metrics", "_episode_metrics",
-                                                                             "is_success", "_is_success")}
+                info["final_info"] = {k: v for k, v in info.items() if k in (
+                    "episode_metrics", "_episode_metrics", "is_success", "_is_success", "failure", "_failure")}
                 info["_final_info"] = done.copy()
         self._prev_done = done if mode == AutoresetMode.NEXT_STEP else np.zeros(self.num_envs, dtype=bool)
         return obs, reward, terminated, truncated, info

@@ -219,6 +219,177 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
     return (x, y, z, psi, u, v, w, r)
 
 
+def _flow_derivative(ops: Any, time: Any, x: Any, y: Any, z: Any, psi: Any, u: Any, v: Any, w: Any, r: Any,
+                     t: Sequence[Any], p: ModelParameters, d: Any, flow: Any,
+                     absf: Callable[[Any], Any]) -> tuple[Any, ...]:
+    """Eq. 3 in a time- and space-varying irrotational flow (waves): the current's acceleration enters.
+
+    With ``nu_c = R(psi)^T V(t, p)``, ``nu = nu_r + nu_c`` and the Froude-Krylov plus added-mass force of the
+    accelerating water on a (near) neutrally buoyant body, the relative-velocity equations keep the form of
+    Eq. 3 (Fossen 2011, Sec. 10.3 and 8.2) and ``nu' = nu_r' + (r v_c, -r u_c, 0) + R^T a``, where ``a`` is the
+    water's acceleration along the vehicle's path (the flow object returns it, given the vehicle's velocity).
+    """
+    cpsi, spsi = ops.cos(psi), ops.sin(psi)
+    xdot, ydot = u * cpsi - v * spsi, u * spsi + v * cpsi
+    v_n, v_e, v_d, a_n, a_e, a_d = flow.flow(ops, time, x, y, z, xdot, ydot, w)
+    out = _equations_of_motion(ops, psi, u, v, w, r, t, p, d, (v_n, v_e, v_d), absf)
+    return (*out[:4], out[4] + a_n * cpsi + a_e * spsi, out[5] + a_e * cpsi - a_n * spsi, out[6] + a_d, out[7])
+
+
+def rk4_flow_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
+                        flow: Any, time: Any, absf: Callable[[Any], Any], substeps: int = 1) -> tuple[Any, ...]:
+    """RK4 as :func:`rk4_components` in a flow that varies in time and space.
+
+    ``flow.flow(ops, t, x, y, z, xdot, ydot, zdot) -> (v_n, v_e, v_d, a_n, a_e, a_d)`` gives the water velocity and
+    its acceleration along the vehicle's path (NED, m/s and m/s^2) at time ``t`` and position ``(x, y, z)`` for a
+    vehicle moving at ``(xdot, ydot, zdot)``; ``time`` is the time at the start of the step. Stage positions and
+    times are formed here, since the flow depends on them.
+    """
+    f = _flow_derivative
+    h = dt / substeps
+    half = 0.5 * h
+    sixth = h / 6.0
+    state = tuple(s)
+    for i in range(substeps):
+        t0 = time + i * h
+        k1 = f(ops, t0, *state, t, p, d, flow, absf)
+        k2 = f(ops, t0 + half, *(a + half * b for a, b in zip(state, k1)), t, p, d, flow, absf)
+        k3 = f(ops, t0 + half, *(a + half * b for a, b in zip(state, k2)), t, p, d, flow, absf)
+        k4 = f(ops, t0 + h, *(a + h * b for a, b in zip(state, k3)), t, p, d, flow, absf)
+        state = tuple(a + sixth * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(state, k1, k2, k3, k4))
+    return state
+
+
+# -- accuracy of the fixed-step integrator ------------------------------------------------------------------------
+#: Sub-steps are chosen so that one control step of RK4 agrees with a high-accuracy integration of Eq. 3 to about
+#: this relative error on the body velocities (checked against scipy's DOP853 in the tests).
+RK4_TOLERANCE = 1e-3
+#: ``n >= SUBSTEP_CONSTANT (dt rho)^(5/4)``: RK4's error on ``y' = -rho y`` over one control step of ``n`` sub-steps is
+#: ``n (h rho)^5 / 120`` (h = dt / n); asking it to stay below RK4_TOLERANCE gives
+#: ``n^4 >= (dt rho)^5 / (120 tol)``, i.e. a constant ``(120 tol)^(-1/4) = 1.70``. The quadratic damping's kink at
+#: zero speed and the state's change within the step cost accuracy, so the constant is calibrated against DOP853 on
+#: random extreme plants, states and inputs: 2.0 left a worst case of 4.2e-3, 2.5 of 9.7e-4, 3.0 of 7.5e-4.
+SUBSTEP_CONSTANT = 3.0
+#: Upper bound on sub-steps per control step; the divergence guard of the environment catches what is beyond it.
+MAX_SUBSTEPS = 512
+
+
+def stiffness_bound(ops: Any, s: Sequence[Any], p: ModelParameters, current: Sequence[Any] | None) -> Any:
+    """A bound on the spectral radius of the Jacobian of Eq. 3's velocity dynamics at ``s`` (1/s).
+
+    The row-sum (Gershgorin) norm of the Jacobian in mass-weighted coordinates ``sqrt(m_ii) nu_i`` (a similarity
+    transform, so the eigenvalues are the Jacobian's; it balances the large Munk entry ``(m11 - m22) u / m44`` of
+    the yaw row against the small ``m11 u / m22`` of the sway row). It is the fastest local time scale: the
+    quadratic damping makes it grow with speed (a yaw rate of 1 rad/s already gives ``2 |N_rr| / m44 ~ 15 /s``
+    with hong2022). Generic over the backend; the coefficients may be (N,) arrays.
+    """
+    m11, m22, m33, m44, _, X_u, X_uu, Y_v, Y_vv, Z_w, Z_ww, N_r, N_rr = p
+    absf, sqrt = ops.abs, ops.sqrt
+    u, v, w, r = s[4], s[5], s[6], s[7]
+    if current is None:
+        u_r, v_r, w_r, cur = u, v, w, 0.0
+    else:
+        c, sn = ops.cos(s[3]), ops.sin(s[3])
+        v_n, v_e, v_d = current
+        u_r, v_r, w_r = u - v_n * c - v_e * sn, v - v_e * c + v_n * sn, w - v_d
+        cur = absf(v_n) + absf(v_e)  # the body-frame current turns with psi and r: coupling to heading
+    au, av, ar = absf(u_r), absf(v_r), absf(r)
+    s11, s22, s44 = sqrt(m11), sqrt(m22), sqrt(m44)
+    munk = absf(m11 - m22)
+    diag_u = (absf(X_u) + 2.0 * absf(X_uu) * au) / m11
+    diag_v = (absf(Y_v) + 2.0 * absf(Y_vv) * av) / m22
+    diag_r = (absf(N_r) + 2.0 * absf(N_rr) * ar) / m44
+    row_u = diag_u + (s22 / s11) * ar + m22 * av / (s11 * s44) + cur * (diag_u + ar + 1.0)
+    row_v = diag_v + (s11 / s22) * ar + m11 * au / (s22 * s44) + cur * (diag_v + ar + 1.0)
+    row_w = (absf(Z_w) + 2.0 * absf(Z_ww) * absf(w_r)) / m33
+    row_r = diag_r + munk * (av / s11 + au / s22) / s44 * (1.0 + cur)
+    return ops.maximum(ops.maximum(row_u, row_v), ops.maximum(row_w, ops.maximum(row_r, 1.0)))
+
+
+def substeps_for(rate: float, dt: float, minimum: int = 1) -> int:
+    """RK4 sub-steps for one step of ``dt`` s at stiffness ``rate`` (1/s): see :data:`SUBSTEP_CONSTANT`."""
+    x = dt * rate
+    if not x < 1e6:  # NaN or absurd: the caller's guard handles it
+        return MAX_SUBSTEPS
+    n = math.ceil(SUBSTEP_CONSTANT * x ** 1.25)
+    return min(max(n, minimum), MAX_SUBSTEPS)
+
+
+def substeps_array(rate: np.ndarray, dt: float, minimum: int = 1) -> np.ndarray:
+    """:func:`substeps_for` on an (N,) array (identical values row by row)."""
+    x = dt * np.asarray(rate, dtype=float)
+    with np.errstate(invalid="ignore", over="ignore"):
+        n = np.ceil(SUBSTEP_CONSTANT * np.where(x < 1e6, x, 1e6) ** 1.25)
+    n = np.where(np.isfinite(x), n, MAX_SUBSTEPS)
+    return np.clip(n, minimum, MAX_SUBSTEPS).astype(np.int64)
+
+
+def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
+                         disturbance: Any, current: Sequence[Any] | None, minimum: int = 1) -> tuple[Any, ...]:
+    """One step of ``dt`` s of Eq. 3 by RK4 with sub-steps chosen from the stiffness (the environments' integrator).
+
+    The count comes from :func:`stiffness_bound` at the start of the step (:func:`substeps_for`, at least
+    ``minimum``) and is checked at its end, since the inputs can spin the vehicle up within the step; if the end asks
+    for more, the step is redone with them. Floats or ``(N,)`` arrays (``ops.batched``): on arrays every vehicle gets
+    exactly the count a single vehicle in its state would get, so single and vector environments agree.
+    """
+    if not ops.batched:
+        rate = stiffness_bound(ops, state, p, current)
+        n = substeps_for(rate, dt, minimum)
+        out = rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, n)
+        n_end = substeps_for(max(rate, stiffness_bound(ops, out, p, current)), dt, minimum)
+        if n_end > n:
+            out = rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, n_end)
+        return out
+    rate = stiffness_bound(ops, state, p, current)
+    n = substeps_array(rate, dt, minimum)
+    out = _rk4_rows(ops, state, tau, p, dt, disturbance, current, n)
+    n_end = substeps_array(np.maximum(rate, stiffness_bound(ops, out, p, current)), dt, minimum)
+    redo = n_end > n
+    if redo.any():
+        again = _rk4_rows(ops, state, tau, p, dt, disturbance, current, np.where(redo, n_end, 0))
+        out = tuple(np.where(redo, b, a) for a, b in zip(out, again))
+    return out
+
+
+def _rk4_rows(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float, disturbance: Any,
+              current: Sequence[Any] | None, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+    """RK4 over a batch where row i takes ``counts[i]`` sub-steps of ``dt / counts[i]`` (rows with 0: unchanged).
+
+    One pass of ``max(counts)`` sub-steps with a per-row step; a row that has taken its count is held. Each row's
+    arithmetic is the scalar RK4's, operation for operation, so a row equals a single vehicle's step.
+    """
+    top = int(counts.max())
+    if top == 0:
+        return tuple(state)
+    if counts.min() == top:
+        return rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, top)
+    f = _equations_of_motion
+    absf = ops.abs
+    h = dt / np.maximum(counts, 1)
+    half = 0.5 * h
+    sixth = h / 6.0
+    x, y, z, psi, u, v, w, r = state
+    for i in range(top):
+        k1 = f(ops, psi, u, v, w, r, tau, p, disturbance, current, absf)
+        k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
+               tau, p, disturbance, current, absf)
+        k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
+               tau, p, disturbance, current, absf)
+        k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
+               tau, p, disturbance, current, absf)
+        active = counts > i
+        x = np.where(active, x + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]), x)
+        y = np.where(active, y + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]), y)
+        z = np.where(active, z + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]), z)
+        psi = np.where(active, psi + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]), psi)
+        u = np.where(active, u + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]), u)
+        v = np.where(active, v + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]), v)
+        w = np.where(active, w + sixth * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6]), w)
+        r = np.where(active, r + sixth * (k1[7] + 2.0 * (k2[7] + k3[7]) + k4[7]), r)
+    return (x, y, z, psi, u, v, w, r)
+
+
 def _check_length(name: str, values: Sequence[Any], n: int) -> None:
     if len(values) != n:
         raise ValueError(f"{name}: expected {n} components, got {len(values)}")
@@ -295,6 +466,24 @@ def rk4_step(state: Any, tau: Any, coeffs: Any, dt: float, sway_disturbance: Any
     ops, s, t, d, cur, pack = _dispatch(state, tau, sway_disturbance, current)
     return pack(rk4_components(ops, s, t, model_parameters(coeffs), float(dt) if not _is_casadi(dt) else dt, d, cur,
                                _abs_function(ops, smooth_abs), substeps))
+
+
+def integrate(state: Sequence[float], tau: Sequence[float], coeffs: Any, dt: float, sway_disturbance: float = 0.0,
+              current: Sequence[float] | None = None, *, min_substeps: int = 1) -> tuple[float, ...]:
+    """Advance one vehicle by ``dt`` s with the environments' accurate integrator (:func:`integrate_components`).
+
+    Unlike :func:`rk4_step` (a fixed number of sub-steps, for symbolic models), the sub-steps follow the stiffness,
+    so the step agrees with a high-accuracy integration to :data:`RK4_TOLERANCE`. Floats in, a tuple out.
+    """
+    from auv_env.ops import FLOAT_OPS
+
+    s = [float(v) for v in state]
+    _check_length("state", s, STATE_DIM)
+    t = [float(v) for v in tau]
+    _check_length("tau", t, TAU_DIM)
+    cur = None if current is None else [float(v) for v in current]
+    return integrate_components(FLOAT_OPS, s, t, model_parameters(coeffs), float(dt), float(sway_disturbance), cur,
+                                min_substeps)
 
 
 def kinetic_energy(state: Any, coeffs: Any) -> Any:

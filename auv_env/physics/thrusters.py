@@ -25,6 +25,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -201,6 +202,128 @@ class ThrusterLayout:
     def saturated(self, forces: np.ndarray, tol: float = 1e-9) -> np.ndarray:
         """Boolean mask (..., n) of thrusters at a limit."""
         return (forces >= self.max_forces - tol) | (forces <= self.min_forces + tol)
+
+
+#: Relative margin below a force limit that still counts as "at the limit" (rounding of the allocation).
+_SATURATION_TOLERANCE = 1e-9
+
+
+def _matvec(sparse_rows: tuple[tuple[tuple[int, float], ...], ...], vec: Sequence[Any]) -> list[Any]:
+    """``M @ vec`` for a matrix given by its non-zero entries per row (generic over the backend)."""
+    out = []
+    for row in sparse_rows:
+        acc = 0.0
+        for i, m in row:
+            acc = acc + m * vec[i]
+        out.append(acc)
+    return out
+
+
+class ThrusterModel:
+    """The one actuator model: normalised action -> thruster commands -> lagged thrust -> generalised force.
+
+    The environments (floats and arrays), the NMPC's prediction model (CasADi) and the controllers' action
+    conversion all call these methods, written against :mod:`auv_env.ops`.
+
+    * ``action_mode="wrench"``: the action is ``[tau_X, tau_Z, tau_N]`` normalised by
+      :attr:`ThrusterLayout.wrench_limits` (each side's own limit); it is allocated with the pseudo-inverse
+      ``B^+`` and each force limited.
+    * ``action_mode="thrusters"``: one normalised command per thruster, scaled by that side's force limit.
+    * The first-order lag ``T f' = f_cmd - f`` is discretised exactly for a command held over the step ``dt``:
+      ``f(t + dt) = f_cmd + (f - f_cmd) a`` with ``a = exp(-dt / T)``, and the thrust acting on the vehicle is the
+      mean over the step, ``f_cmd + (f - f_cmd) T / dt (1 - a)``.
+
+    Args:
+        layout: The thruster layout.
+        action_mode: ``"wrench"`` or ``"thrusters"``.
+        dt: Control period (s), for the lag.
+        lag: Apply each thruster's lag (False: thrust follows the command at once).
+    """
+
+    def __init__(self, layout: ThrusterLayout, action_mode: str = "wrench", dt: float = 0.2, lag: bool = True) -> None:
+        if action_mode not in ("wrench", "thrusters"):
+            raise ValueError(f"action_mode must be 'wrench' or 'thrusters', got {action_mode!r}")
+        self.layout, self.action_mode, self.dt, self.lag = layout, action_mode, float(dt), bool(lag)
+        self.count = layout.count
+        self.action_dim = 3 if action_mode == "wrench" else layout.count
+        B_rows = [[float(v) for v in row] for row in layout.allocation_matrix]
+        self.B_sparse = tuple(tuple((i, b) for i, b in enumerate(row) if b != 0.0) for row in B_rows)
+        P_rows = [[float(v) for v in row] for row in layout.pseudo_inverse]
+        self.P_sparse = tuple(tuple((j, p) for j, p in enumerate(row) if abs(p) > 1e-14) for row in P_rows)
+        self.f_max = tuple(float(v) for v in layout.max_forces)
+        self.f_min = tuple(float(v) for v in layout.min_forces)
+        self.sat_min = tuple(lo * (1.0 - _SATURATION_TOLERANCE) for lo in self.f_min)
+        self.sat_max = tuple(hi * (1.0 - _SATURATION_TOLERANCE) for hi in self.f_max)
+        self.symmetric_thrust = all(-lo == hi for lo, hi in zip(self.f_min, self.f_max))
+        self.thrust_scales = tuple((-1.0 / lo, 1.0 / hi) for lo, hi in zip(self.f_min, self.f_max))
+        pos, neg = layout.wrench_limits
+        self.tau_pos = tuple(float(v) for v in pos)
+        self.tau_neg = tuple(float(v) for v in neg)
+        self.symmetric_wrench = self.tau_pos == self.tau_neg
+        self.P_scaled_sparse = tuple(tuple((j, p * self.tau_pos[j]) for j, p in row) for row in self.P_sparse)
+        self.lag_factors = tuple(self.lag_factor(T) for T in layout.time_constants.tolist())
+
+    def lag_factor(self, time_constant: float) -> tuple[float, float]:
+        """``(mean, decay)`` of the exact lag over one step: the mean thrust weight and the end-of-step weight."""
+        if not self.lag or time_constant <= 0.0:
+            return 0.0, 0.0
+        a = math.exp(-self.dt / time_constant)
+        return time_constant / self.dt * (1.0 - a), a
+
+    def commanded_forces(self, ops: Any, action: Sequence[Any], limit: bool = True) -> tuple[list[Any], Any]:
+        """Thruster force commands from a normalised action, and whether any is at a limit.
+
+        ``limit=False`` returns the unlimited allocation (the NMPC constrains it instead) and ``False``.
+        """
+        f_min, f_max = self.f_min, self.f_max
+        if self.action_mode == "wrench":
+            if self.symmetric_wrench:  # B^+ diag(tau_max) a in one product
+                raw = _matvec(self.P_scaled_sparse, action)
+            else:
+                tau = [a * ops.where(a >= 0.0, p, n) for a, p, n in zip(action, self.tau_pos, self.tau_neg)]
+                raw = _matvec(self.P_sparse, tau)
+        elif self.symmetric_thrust:
+            raw = [a * hi for a, hi in zip(action, f_max)]
+        else:
+            raw = [a * ops.where(a >= 0.0, hi, -lo) for a, lo, hi in zip(action, f_min, f_max)]
+        if not limit:
+            return list(raw), False
+        saturated = False
+        forces = []
+        clip = ops.clip
+        for f, lo, hi, sat_lo, sat_hi in zip(raw, f_min, f_max, self.sat_min, self.sat_max):
+            saturated = saturated | (f >= sat_hi) | (f <= sat_lo)
+            forces.append(clip(f, lo, hi))
+        return forces, saturated
+
+    def respond(self, ops: Any, forces: Sequence[Any], commanded: Sequence[Any],
+                lag: Sequence[tuple[Any, Any]] | None = None) -> tuple[list[Any], list[Any]]:
+        """``(mean thrust over the step, thrust at its end)`` of thrusters at ``forces`` commanded ``commanded``.
+
+        ``lag``: per-thruster ``(mean, decay)`` factors (default: the layout's, :meth:`lag_factor`); they may be
+        per-episode arrays (e.g. a faulty thruster's longer time constant).
+        """
+        if not self.lag and lag is None:
+            return list(commanded), list(commanded)
+        delivered, after = [], []
+        for f, c, (mean, decay) in zip(forces, commanded, lag or self.lag_factors):
+            gap = f - c
+            delivered.append(c + gap * mean)
+            after.append(c + gap * decay)
+        return delivered, after
+
+    def wrench(self, ops: Any, forces: Sequence[Any]) -> list[Any]:
+        """``tau = B f``: the generalised force ``[tau_X, tau_Z, tau_N]`` of thruster forces."""
+        return _matvec(self.B_sparse, forces)
+
+    def action_from_wrench(self, tau: Any) -> np.ndarray:
+        """The normalised action requesting the wrench ``tau`` (thrusters mode: allocated and limited)."""
+        t = np.asarray(tau, dtype=float)
+        if self.action_mode == "wrench":
+            a = np.where(t >= 0, t / np.array(self.tau_pos), t / np.array(self.tau_neg))
+            return np.clip(a, -1.0, 1.0)
+        forces = self.layout.allocate(t)
+        return np.where(forces >= 0, forces / self.layout.max_forces, -forces / self.layout.min_forces)
 
 
 def layout_from_config(spec: Sequence[dict] | ThrusterLayout | None) -> ThrusterLayout:
