@@ -855,6 +855,9 @@ def _build(plan: _Plan, device: str, verbose: int, log_dir: Path) -> tuple[Any, 
         if plan.source:
             model = cls.load(plan.source[0], env=venv, device=device, tensorboard_log=str(log_dir))
             model.set_random_seed(env_seed)
+            buffer = plan.source[0].parent / "replay_buffer.pkl"
+            if algo not in ON_POLICY and plan.source[0].name == "model_final.zip" and buffer.exists():
+                model.load_replay_buffer(buffer)  # saved with the last model (checkpoints carry none: size)
         else:
             model = cls(env=venv, seed=plan.seed, device=device, verbose=verbose, tensorboard_log=str(log_dir),
                         **algorithm_kwargs(algo, config, venv.action_space.shape[0]))

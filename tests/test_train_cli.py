@@ -170,6 +170,7 @@ def _wait_for(predicate, timeout, proc):
     return False
 
 
+@pytest.mark.slow  # a subprocess (torch import, training until the first checkpoint): ~15-20 s each
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_signal_saves_the_run_and_resume_loses_nothing(tmp_path, signum):
     folder = tmp_path / "run"

@@ -72,6 +72,17 @@ def test_resume_continues_the_timestep_counter(tmp_path):
     assert json.loads((folder / "meta.json").read_text())["history"][0]["timesteps"] == 128
 
 
+def test_off_policy_resume_restores_the_replay_buffer(tmp_path):
+    folder = _train(tmp_path, "sac", "auv_env/Waypoint-v0", 64)
+    assert (folder / "replay_buffer.pkl").exists()
+    train(resume=str(folder), timesteps=96, baselines=(), progress_bar=False)
+    from stable_baselines3 import SAC
+
+    model = SAC.load(folder / "model_final.zip")
+    model.load_replay_buffer(folder / "replay_buffer.pkl")
+    assert model.num_timesteps == 96 and model.replay_buffer.size() == 96  # 64 before the resume + 32 after
+
+
 def test_same_seed_same_first_rollout(tmp_path):
     a = _train(tmp_path / "a", "ppo", "auv_env/Waypoint-v0", 64)
     b = _train(tmp_path / "b", "ppo", "auv_env/Waypoint-v0", 64)
