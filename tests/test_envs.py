@@ -131,20 +131,18 @@ def test_covariance_randomization_uses_set_uncertainty():
 
 
 def test_scripted_controller_reaches_goal_and_driving_away_fails():
-    successes = 0
     for seed in range(5):
         env = gym.make("auv_env/Waypoint-v0")
         _, _, terminated, _, info = rollout(env, goal_seeking_action, seed)
         m = info["episode_metrics"]
         assert terminated and m["success"] and info["is_success"]
         assert m["time_to_goal"] == pytest.approx(m["duration"])
-        successes += 1
+        assert m["path_length"] > 9.0  # goals lie 10-30 m away, success radius 1 m: the track is at least that long
         env = gym.make("auv_env/Waypoint-v0")
         _, rewards, terminated, truncated, info = rollout(env, lambda e: goal_seeking_action(e, away=True), seed)
         assert not info["episode_metrics"]["success"] and not info["is_success"]
         assert math.isnan(info["episode_metrics"]["time_to_goal"])
         assert rewards.sum() < 0
-    assert successes == 5
 
 
 def test_nan_action_raises_and_out_of_range_is_clipped():
