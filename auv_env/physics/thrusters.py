@@ -29,8 +29,13 @@ from typing import Any
 
 import numpy as np
 
+from auv_env.validation import is_number
+
 #: Per-thruster force limit of the default layout (N); see the module docstring for the derivation.
 DEFAULT_MAX_FORCE = 20.0
+#: Largest accepted thrust per thruster (N) and lag time constant (s): the physical range checked on construction.
+MAX_THRUST = 1000.0
+MAX_TIME_CONSTANT = 5.0
 #: Default first-order time constant of the thrust response (s); small electric thrusters are 0.1-0.2 s.
 DEFAULT_TIME_CONSTANT = 0.15
 
@@ -71,12 +76,16 @@ class Thruster:
                 f"thruster {self.name!r}: direction has a sway component {dirn[1]:.3g}; "
                 "sway is unactuated in this model"
             )
-        if not self.max_force > 0.0:
-            raise ValueError(f"thruster {self.name!r}: max_force must be > 0, got {self.max_force!r}")
-        if not self.min_force < 0.0:
-            raise ValueError(f"thruster {self.name!r}: min_force must be < 0 (reverse thrust), got {self.min_force!r}")
-        if not self.time_constant >= 0.0:
-            raise ValueError(f"thruster {self.name!r}: time_constant must be >= 0, got {self.time_constant!r}")
+        # physical ranges: thrusters of small AUVs deliver up to a few hundred N and respond within seconds
+        for key, value, low, high in (("max_force", self.max_force, 0.0, MAX_THRUST),
+                                      ("min_force", -self.min_force if is_number(self.min_force) else None, 0.0,
+                                       MAX_THRUST),
+                                      ("time_constant", self.time_constant, 0.0, MAX_TIME_CONSTANT)):
+            ok = is_number(value) and math.isfinite(value) and low <= value <= high
+            if not ok or (key != "time_constant" and value == 0.0):
+                side = {"max_force": "in (0, {h:g}] N", "min_force": "in [-{h:g}, 0) N (reverse thrust)",
+                        "time_constant": "in [0, {h:g}] s"}[key].format(h=high)
+                raise ValueError(f"thruster {self.name!r}: {key} must be {side}, got {getattr(self, key)!r}")
         object.__setattr__(self, "position", pos)
         object.__setattr__(self, "direction", dirn)
 
@@ -173,11 +182,6 @@ class ThrusterLayout:
         neg.setflags(write=False)
         return pos, neg
 
-    def forces_from_commands(self, commands: np.ndarray) -> np.ndarray:
-        """Map normalised commands in [-1, 1] (shape (..., n)) to forces, using each side's limit."""
-        c = np.clip(commands, -1.0, 1.0)
-        return np.where(c >= 0.0, c * self.max_forces, -c * self.min_forces)
-
     def saturate(self, forces: np.ndarray) -> np.ndarray:
         """Clip forces (..., n) to the per-thruster limits."""
         return np.clip(forces, self.min_forces, self.max_forces)
@@ -189,19 +193,6 @@ class ThrusterLayout:
     def wrench(self, forces: np.ndarray) -> np.ndarray:
         """Generalised force (..., 3) produced by thruster forces (..., n)."""
         return np.asarray(forces, dtype=float) @ self.allocation_matrix.T
-
-    def lag(self, forces: np.ndarray, commanded: np.ndarray, dt: float) -> np.ndarray:
-        """Forces after ``dt`` s of first-order response towards ``commanded`` (exact discretisation).
-
-        ``f(t + dt) = f_cmd + (f(t) - f_cmd) exp(-dt / T)``; a zero time constant gives ``f_cmd``.
-        """
-        with np.errstate(divide="ignore"):
-            decay = np.where(self.time_constants > 0.0, np.exp(-dt / np.maximum(self.time_constants, 1e-300)), 0.0)
-        return commanded + (forces - commanded) * decay
-
-    def saturated(self, forces: np.ndarray, tol: float = 1e-9) -> np.ndarray:
-        """Boolean mask (..., n) of thrusters at a limit."""
-        return (forces >= self.max_forces - tol) | (forces <= self.min_forces + tol)
 
 
 #: Relative margin below a force limit that still counts as "at the limit" (rounding of the allocation).

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from auv_env.validation import is_number
 from coefficients import HYDRODYNAMIC_NAMES, NUMERIC_NAMES, CoefficientError, CoefficientSet, Uncertainty
 
 _KINDS = ("relative_uniform", "relative_normal", "range")
@@ -92,8 +93,13 @@ class Randomization:
 
     @classmethod
     def uniform(cls, perturbation: float) -> Randomization:
-        """``+/- perturbation`` relative uniform on all 12 hydrodynamic coefficients (0.2 -> +/-20 %)."""
-        dist = Distribution("relative_uniform", (perturbation,))
+        """``+/- perturbation`` relative uniform on all 12 hydrodynamic coefficients (0.2 -> +/-20 %).
+
+        The same check as the env's ``perturbation`` keyword: a number in [0, 1).
+        """
+        if not (is_number(perturbation) and 0.0 <= perturbation < 1.0):
+            raise ValueError(f"perturbation must be a number in [0, 1), got {perturbation!r}")
+        dist = Distribution("relative_uniform", (float(perturbation),))
         return cls({name: dist for name in HYDRODYNAMIC_NAMES})
 
     @classmethod
@@ -101,7 +107,7 @@ class Randomization:
         """Parse ``None``, a :class:`Randomization`, a number (perturbation) or a mapping (module docstring)."""
         if spec is None or isinstance(spec, Randomization):
             return spec
-        if isinstance(spec, (int, float)) and not isinstance(spec, bool):
+        if is_number(spec):
             return None if spec == 0 else cls.uniform(float(spec))
         if not isinstance(spec, Mapping):
             raise ValueError(f"randomization: expected None, a number or a mapping, got {spec!r}")
@@ -111,7 +117,7 @@ class Randomization:
             raise ValueError(f"randomization: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
         distributions: dict[str, Distribution] = {}
         if "perturbation" in spec:
-            distributions.update(cls.uniform(float(spec["perturbation"])).distributions)
+            distributions.update(cls.uniform(spec["perturbation"]).distributions)
         per = spec.get("coefficients", {}) or {}
         if not isinstance(per, Mapping):
             raise ValueError("randomization: 'coefficients' must map names to distributions")
