@@ -5,6 +5,13 @@
 (:meth:`Simulation.step`) is written against :mod:`auv_env.ops`, so :class:`auv_env.env.AUVEnv` runs it
 on floats and :class:`auv_env.vector.AUVVectorEnv` on ``(N,)`` arrays. There is no second copy of the
 physics, the thruster model, the disturbance processes or the rewards.
+
+Stressors (:mod:`auv_env.scenarios`, :mod:`auv_env.physics.waves`, :mod:`auv_env.sensing`) enter here too: a
+plant mismatch, constant loads, thruster faults, waves, navigation sensors and an action delay. Their
+per-episode draws come from a *scenario generator* seeded by one integer drawn from the env's generator after
+every draw that existed before them, so with every stressor off the draws - and the results - are exactly those
+of the v0 environments, and with stressors on the episode's plant, start, reference and disturbance noise are
+still those of the nominal episode on the same seed (until the first refill of the noise block, step 128).
 """
 
 from __future__ import annotations
@@ -18,12 +25,19 @@ from typing import Any
 import numpy as np
 
 import coefficients as coefficient_sets
-from auv_env.ops import FLOAT_OPS
+from auv_env.ops import FLOAT_OPS, ArrayOps
 from auv_env.physics import dynamics
-from auv_env.physics.disturbances import Process, make_current, make_sway_disturbance
+from auv_env.physics.disturbances import FlowSum, Process, UniformFlow, make_current, make_sway_disturbance
 from auv_env.physics.thrusters import ThrusterLayout, ThrusterModel, layout_from_config
+from auv_env.physics.waves import WaveFlow, make_waves
+from auv_env.scenarios.faults import make_thruster_faults
+from auv_env.scenarios.levels import LEVELS
+from auv_env.scenarios.loads import make_loads
+from auv_env.scenarios.mismatch import make_mismatch
 from auv_env.scenarios.randomization import Randomization
+from auv_env.sensing import MEASUREMENT_NAMES, make_navigation
 from auv_env.tasks.base import ObservationSpec, Task
+from auv_env.validation import check_flag, check_number, is_number
 from coefficients import CoefficientSet
 
 ACTION_MODES = ("wrench", "thrusters")
@@ -36,6 +50,8 @@ RUNAWAY_SPEED = 25.0
 DIVERGED_PENALTY = -100.0
 #: ``info["failure"]`` values, indexed by the failure code the simulation keeps per vehicle.
 FAILURE_NAMES = ("", "broached", "too_deep", "task", "diverged")
+#: Largest accepted action delay (control steps).
+MAX_DELAY = 3
 
 COMMON_OBSERVATION: tuple[ObservationSpec, ...] = (
     ObservationSpec("surge_speed", "u, body surge velocity over ground", "m/s", 5.0),
@@ -73,14 +89,21 @@ class Episode:
     disturbance: tuple[float, ...]
     current: tuple[float, ...]
     noise: np.ndarray | None  # (NOISE_BLOCK, n_noise)
+    #: Per-episode stressor state, each entry a tuple of floats (see :meth:`Simulation.sample_episode`).
+    stress: dict[str, tuple[float, ...]] | None = None
+    #: The scenario generator of this episode (refills ``stress_noise``), None without stressors.
+    stress_rng: np.random.Generator | None = None
+    stress_noise: np.ndarray | None = None  # (NOISE_BLOCK, n_stress_noise)
+    #: Task progress evaluated on the navigation estimate (for the observation), with navigation on.
+    nav_progress: dict[str, Any] | None = None
 
 
 class SimState:
     """Per-episode mutable state of one vehicle (floats) or N vehicles (arrays), owned by an env."""
 
-    __slots__ = ("control_energy", "current", "disturbance", "failed", "failure", "forces", "path_length", "progress",
-                 "reached", "saturated_time", "squared_errors", "state", "steps", "t", "thruster_energy",
-                 "time_to_goal")
+    __slots__ = ("control_energy", "current", "disturbance", "failed", "failure", "forces", "nav_progress",
+                 "path_length", "progress", "reached", "saturated_time", "squared_errors", "state", "steps", "stress",
+                 "t", "thruster_energy", "time_to_goal")
 
     def __init__(self, episode: Episode, n_thrusters: int, n_errors: int) -> None:
         self.state: tuple[Any, ...] = episode.state
@@ -99,6 +122,8 @@ class SimState:
         self.failed: Any = False
         self.failure: Any = 0  # index into FAILURE_NAMES of the first failure
         self.time_to_goal: Any = math.nan
+        self.stress: dict[str, tuple[Any, ...]] = dict(episode.stress or {})
+        self.nav_progress: dict[str, Any] = dict(episode.nav_progress or {})
 
 
 class StepResult:
@@ -140,51 +165,89 @@ class Simulation:
         observe_disturbance: Append the sway disturbance and body-frame current to the observation.
         max_depth: Depth (m) beyond which the episode fails; reaching z < 0 (broaching) fails too.
         action_cost: Reward penalty per unit mean squared normalised action, per step.
+        waves: Sea state (:mod:`auv_env.physics.waves`), or None.
+        mismatch: Plant mismatch (:mod:`auv_env.scenarios.mismatch`), or None.
+        loads: Constant unknown loads (:mod:`auv_env.scenarios.loads`), or None.
+        thruster_faults: Thruster faults (:mod:`auv_env.scenarios.faults`), or None.
+        navigation: Navigation sensors (:mod:`auv_env.sensing`); None/"perfect": the truth is observed.
+        delay: Control steps (0-3) between an action and its effect; the first ``delay`` steps of an episode
+            apply the zero action (no thrust).
+        scenario: The level name the stressors were resolved from (recorded by :meth:`describe`).
     """
 
     def __init__(self, task: Task, coefficients: Any = "hong2022", randomization: Any = None,
                  perturbation: float | None = None, disturbance: Any = "ou", current: Any = None,
                  dt: float = 0.2, substeps: int = 1, action_mode: str = "wrench", thruster_lag: bool = True,
                  thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
-                 action_cost: float = 0.05) -> None:
+                 action_cost: float = 0.05, waves: Any = None, mismatch: Any = None, loads: Any = None,
+                 thruster_faults: Any = None, navigation: Any = None, delay: int = 0,
+                 scenario: str = "nominal") -> None:
         self.task = task
         self.nominal = coefficient_sets.resolve(coefficients)
         if perturbation is not None and randomization is not None:
             raise ValueError("give either randomization or perturbation, not both")
         if perturbation is not None:
-            if isinstance(perturbation, bool) or not isinstance(perturbation, (int, float)) or not (
-                    0.0 <= perturbation < 1.0):
+            if not (is_number(perturbation) and 0.0 <= perturbation < 1.0):  # as Randomization.uniform checks
                 raise ValueError(f"perturbation must be a number in [0, 1), got {perturbation!r}")
-            randomization = perturbation if perturbation > 0 else None
+            randomization = float(perturbation) if perturbation > 0 else None
         self.randomization: Randomization | None = Randomization.from_config(randomization)
         if self.randomization is not None:  # fail at construction, not at the first reset
             self.randomization.sample(self.nominal, np.random.default_rng(0))
         self.disturbance: Process = make_sway_disturbance(disturbance)
         self.current: Process = make_current(current)
-        if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
-        if not (isinstance(substeps, int) and substeps >= 1):
-            raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+        # Physical ranges: a control period of an AUV autopilot is 10 ms - 1 s; sub-steps beyond MAX_SUBSTEPS
+        # are never needed (the rule chooses them); Table 1's rated depth is 50 m, a research tank is deeper.
+        self.dt = check_number("dt", dt, 0.01, 1.0, "s")
+        self.substeps = check_number("substeps", substeps, 1, dynamics.MAX_SUBSTEPS, integer=True)
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {list(ACTION_MODES)}, got {action_mode!r}")
-        if not isinstance(thruster_lag, bool):
-            raise ValueError(f"thruster_lag must be True or False, got {thruster_lag!r}")
-        if not isinstance(observe_disturbance, bool):
-            raise ValueError(f"observe_disturbance must be True or False, got {observe_disturbance!r}")
-        if not (isinstance(max_depth, (int, float)) and math.isfinite(max_depth) and max_depth > 0):
-            raise ValueError(f"max_depth must be a positive number of metres, got {max_depth!r}")
-        if not (isinstance(action_cost, (int, float)) and math.isfinite(action_cost) and action_cost >= 0):
-            raise ValueError(f"action_cost must be a non-negative number, got {action_cost!r}")
-        self.dt, self.substeps = float(dt), substeps
-        self.action_mode, self.thruster_lag = action_mode, thruster_lag
-        self.observe_disturbance = observe_disturbance
-        self.max_depth, self.action_cost = float(max_depth), float(action_cost)
+        self.action_mode = action_mode
+        self.thruster_lag = check_flag("thruster_lag", thruster_lag)
+        self.observe_disturbance = check_flag("observe_disturbance", observe_disturbance)
+        self.max_depth = check_number("max_depth", max_depth, 0.0, 1000.0, "m", low_open=True)
+        self.action_cost = check_number("action_cost", action_cost, 0.0, 100.0)
+        for key in ("depth_range", "depth_limits", "goal_depth_limits"):  # the task's depths inside the depth range
+            bounds = getattr(task, key, None)
+            if bounds is not None and not (bounds[0] >= 0.0 and bounds[1] < self.max_depth):
+                raise ValueError(f"{key} {tuple(bounds)} must lie inside [0, max_depth) = [0, {self.max_depth:g}) m")
         self.layout: ThrusterLayout = layout_from_config(thrusters)
         self._prepare_thruster_constants()
         self.n_sway_noise = self.disturbance.n_noise
         self.n_noise = self.disturbance.n_noise + self.current.n_noise
         self.observation_spec = observation_spec(self.layout, task, observe_disturbance)
         self.action_dim = 3 if action_mode == "wrench" else self.layout.count
+        self._prepare_stressors(waves, mismatch, loads, thruster_faults, navigation, delay, scenario)
+
+    def _prepare_stressors(self, waves: Any, mismatch: Any, loads: Any, thruster_faults: Any, navigation: Any,
+                           delay: Any, scenario: Any) -> None:
+        if not isinstance(scenario, str) or scenario not in LEVELS:
+            raise ValueError(f"scenario must be one of {list(LEVELS)}, got {scenario!r}")
+        self.scenario = scenario
+        self.waves = make_waves(waves)
+        if self.waves is not None and self.waves.water_depth is not None and self.waves.water_depth < self.max_depth:
+            raise ValueError(f"waves: water_depth ({self.waves.water_depth:g} m) must be at least max_depth "
+                             f"({self.max_depth:g} m): the vehicle may not go below the sea bed")
+        self.mismatch = make_mismatch(mismatch)
+        self.loads = make_loads(loads)
+        self.faults = make_thruster_faults(thruster_faults)
+        self.navigation = make_navigation(navigation)
+        if isinstance(delay, (bool, np.bool_)) or not isinstance(delay, (int, np.integer)) or not (
+                0 <= delay <= MAX_DELAY):
+            raise ValueError(f"delay must be an integer number of control steps in [0, {MAX_DELAY}], got {delay!r}")
+        self.delay = int(delay)
+        faults = self.faults
+        self.thrust_gains = faults is not None or (self.mismatch is not None and self.mismatch.thrust_gain)
+        self.deadband_forces = None
+        self.fault_lag = None
+        if faults is not None:
+            if faults.deadband > 0.0:
+                self.deadband_forces = tuple(faults.deadband * f for f in self.thruster_model.f_max)
+            if faults.lag_factor != 1.0 and self.thruster_lag:
+                self.fault_lag = tuple(self.thruster_model.lag_factor(T * faults.lag_factor)
+                                       for T in self.layout.time_constants.tolist())
+        self.n_stress_noise = 0 if self.navigation is None else self.navigation.n_noise
+        self.stressed = any(x is not None for x in (self.waves, self.mismatch, self.loads, faults, self.navigation)
+                            ) or self.delay > 0
 
     # -- constants -----------------------------------------------------------------------------
     def _prepare_thruster_constants(self) -> None:
@@ -228,7 +291,43 @@ class Simulation:
         dist = self.disturbance.reset(rng)
         cur = self.current.reset(rng)
         noise = rng.standard_normal((NOISE_BLOCK, self.n_noise)) if self.n_noise else None
-        return Episode(coeffs, tuple(float(v) for v in state), ref, progress, dist, cur, noise)
+        state = tuple(float(v) for v in state)
+        if not self.stressed:
+            return Episode(coeffs, state, ref, progress, dist, cur, noise)
+        # Stressors: one integer from the env's generator seeds this episode's scenario generator, after all
+        # the draws above; its draws, in order: mismatch, faults, loads, waves, navigation, navigation noise.
+        srng = np.random.default_rng(int(rng.integers(0, 2**63 - 1)))
+        stress: dict[str, tuple[float, ...]] = {}
+        gain = 1.0
+        if self.mismatch is not None:
+            mismatched, gain = self.mismatch.sample(coeffs, srng)
+            if coefficients is None:  # a plant fixed by the caller stays as given
+                coeffs = mismatched
+        if self.thrust_gains:
+            n = self.layout.count
+            if self.faults is not None:
+                faults = self.faults.sample(srng, self.layout)
+                gains, after, failure_time = faults.gains, faults.gains_after, faults.failure_time
+            else:
+                gains, after, failure_time = (1.0,) * n, (1.0,) * n, math.inf
+            stress["gains"] = tuple(g * gain for g in gains)
+            stress["gains_after"] = tuple(g * gain for g in after)
+            stress["failure_time"] = (failure_time,)
+        if self.loads is not None:
+            stress["loads"] = self.loads.sample(srng, self.thruster_model.tau_pos)
+        if self.waves is not None:
+            stress["waves"] = self.waves.reset(srng)
+        nav_progress = None
+        if self.navigation is not None:
+            nav = self.navigation.reset(srng, state)
+            estimate, measurements = self.navigation.initial(nav)
+            stress["nav"], stress["estimate"] = tuple(nav), tuple(estimate)
+            stress["measurements"] = tuple(measurements[k] for k in MEASUREMENT_NAMES)
+            nav_progress = self.task.init_progress(ref, estimate)
+        if self.delay:
+            stress["pending"] = (0.0,) * (self.delay * self.action_dim)
+        snoise = srng.standard_normal((NOISE_BLOCK, self.n_stress_noise)) if self.n_stress_noise else None
+        return Episode(coeffs, state, ref, progress, dist, cur, noise, stress, srng, snoise, nav_progress)
 
     def new_sim_state(self, episode: Episode) -> SimState:
         """Fresh per-episode state."""
@@ -236,9 +335,12 @@ class Simulation:
 
     # -- per step (generic) ----------------------------------------------------------------------
     def observation(self, ops: Any, sim: SimState, task_obs: list[Any], disturbance: Any,
-                    current: Any) -> list[Any]:
-        """Full observation components: common part, thrust levels, task part, optional disturbance."""
-        s = sim.state
+                    current: Any, state: Sequence[Any] | None = None) -> list[Any]:
+        """Full observation components: common part, thrust levels, task part, optional disturbance.
+
+        ``state``: what the vehicle knows of its state (the navigation estimate); default the true state.
+        """
+        s = sim.state if state is None else state
         obs = [
             ops.clip(s[4], -5.0, 5.0),
             ops.clip(s[5] / 0.5, -5.0, 5.0),
@@ -263,23 +365,112 @@ class Simulation:
 
     def initial_observation(self, ops: Any, sim: SimState, ref: Mapping[str, Any]) -> list[Any]:
         """Observation at a reset (no step taken)."""
-        result = self.task.evaluate(ops, ref, sim.progress, sim.state, sim.t)
+        known = sim.stress["estimate"] if self.navigation is not None else sim.state
+        progress = sim.nav_progress if self.navigation is not None else sim.progress
+        result = self.task.evaluate(ops, ref, progress, known, sim.t)
         return self.observation(ops, sim, result.observation, self.disturbance.value(ops, sim.disturbance, sim.t),
-                                self.current.value(ops, sim.current, sim.t))
+                                self.current.value(ops, sim.current, sim.t), known)
+
+    def thruster_gains(self, ops: Any, sim: SimState) -> tuple[Any, ...] | None:
+        """Each thruster's thrust factor now (faults and the mismatch's thrust gain), or None (all 1)."""
+        if not self.thrust_gains:
+            return None
+        st = sim.stress
+        failed = sim.t >= st["failure_time"][0]
+        return tuple(ops.where(failed, a, b) for a, b in zip(st["gains_after"], st["gains"]))
+
+    # -- waves: the integrator in a time- and depth-varying flow --------------------------------------------
+    def _flow(self, current: Sequence[Any] | None, wave_state: Sequence[Any]) -> Any:
+        waves = WaveFlow(tuple(wave_state), self.waves.components, self.waves.water_depth)
+        return waves if current is None else FlowSum((UniformFlow(*current), waves))
+
+    def _flow_rate(self, ops: Any, state: Sequence[Any], p: Any, current: Any, wave_state: Any, t: Any) -> Any:
+        velocity = self._flow(current, wave_state).flow(ops, t, state[0], state[1], state[2])[:3]
+        return dynamics.stiffness_bound(ops, state, p, velocity)
+
+    def _flow_rows(self, ops: Any, counts: np.ndarray, state: Sequence[Any], tau: Sequence[Any], p: Any, d: Any,
+                   current: Any, wave_state: Any, t: Any) -> tuple[Any, ...]:
+        """RK4 in the flow where vehicle i takes ``counts[i]`` sub-steps (0: unchanged), grouped by count."""
+        out = [np.array(np.broadcast_to(c, (ops.n,)), dtype=float) for c in state]
+        for count in np.unique(counts):
+            if count == 0:
+                continue
+            rows = np.flatnonzero(counts == count)
+
+            def pick(x: Any, rows: np.ndarray = rows) -> Any:
+                return x[rows] if isinstance(x, np.ndarray) and x.ndim == 1 else x
+
+            sub = ArrayOps(len(rows))
+            result = dynamics.rk4_flow_components(
+                sub, [pick(c) for c in state], [pick(c) for c in tau], dynamics.ModelParameters(*map(pick, p)),
+                self.dt, pick(d), self._flow(None if current is None else [pick(c) for c in current],
+                                             [pick(c) for c in wave_state]), pick(t), sub.abs, int(count))
+            for arr, value in zip(out, result):
+                arr[rows] = value
+        return tuple(out)
+
+    def _integrate_in_waves(self, ops: Any, state: Sequence[Any], tau: Sequence[Any], p: Any, d: Any, current: Any,
+                            wave_state: Any, t: Any) -> tuple[Any, ...]:
+        """One step in the waves: sub-steps from the stiffness in the local flow, checked at the step's end.
+
+        The same rule as :func:`auv_env.physics.dynamics.integrate_components` (the count a single vehicle in its
+        state gets, on floats and arrays alike), with the integrator of the time- and space-varying flow.
+        """
+        dt, minimum = self.dt, self.substeps
+        if not ops.batched:
+            rate = self._flow_rate(ops, state, p, current, wave_state, t)
+            n = dynamics.substeps_for(rate, dt, minimum)
+
+            def run(count: int) -> tuple[Any, ...]:
+                return dynamics.rk4_flow_components(ops, state, tau, p, dt, d, self._flow(current, wave_state), t,
+                                                    ops.abs, count)
+
+            out = run(n)
+            n_end = dynamics.substeps_for(max(rate, self._flow_rate(ops, out, p, current, wave_state, t + dt)), dt,
+                                          minimum)
+            return run(n_end) if n_end > n else out
+        rate = self._flow_rate(ops, state, p, current, wave_state, t)
+        n = dynamics.substeps_array(rate, dt, minimum)
+        out = self._flow_rows(ops, n, state, tau, p, d, current, wave_state, t)
+        end_rate = self._flow_rate(ops, out, p, current, wave_state, t + dt)
+        n_end = dynamics.substeps_array(np.maximum(rate, end_rate), dt, minimum)
+        redo = n_end > n
+        if redo.any():
+            again = self._flow_rows(ops, np.where(redo, n_end, 0), state, tau, p, d, current, wave_state, t)
+            out = tuple(np.where(redo, b, a) for a, b in zip(out, again))
+        return out
 
     def step(self, ops: Any, sim: SimState, params: dynamics.ModelParameters, ref: Mapping[str, Any],
-             action: Sequence[Any], noise: Sequence[Any]) -> StepResult:
-        """Advance ``sim`` by one control period under a (clipped, finite) normalised ``action``."""
+             action: Sequence[Any], noise: Sequence[Any], stress_noise: Sequence[Any] = ()) -> StepResult:
+        """Advance ``sim`` by one control period under a (clipped, finite) normalised ``action``.
+
+        ``stress_noise``: this step's :attr:`n_stress_noise` standard normals (navigation sensors).
+        """
         dt = self.dt
         model = self.thruster_model
-        commanded, saturated = model.commanded_forces(ops, action)
-        delivered, after = model.respond(ops, sim.forces, commanded)
+        stress = sim.stress
+        applied = action
+        if self.delay:  # FIFO: the action sent ``delay`` steps ago acts now
+            pending = stress["pending"]
+            applied = pending[:self.action_dim]
+            stress["pending"] = tuple(pending[self.action_dim:]) + tuple(action)
+        commanded, saturated = model.commanded_forces(ops, applied)
+        if self.deadband_forces is not None:
+            commanded = [ops.where(ops.abs(c) < band, 0.0 * c, c) for c, band in zip(commanded, self.deadband_forces)]
+        delivered, after = model.respond(ops, sim.forces, commanded, self.fault_lag)
         sim.forces = tuple(after)
+        gains = self.thruster_gains(ops, sim)
+        if gains is not None:
+            delivered = [f * g for f, g in zip(delivered, gains)]
         tau = model.wrench(ops, delivered)
+        plant_tau = tau if self.loads is None else [a + b for a, b in zip(tau, stress["loads"])]
         d = self.disturbance.value(ops, sim.disturbance, sim.t)
         cur = self.current.value(ops, sim.current, sim.t)
         previous = sim.state
-        s = dynamics.integrate_components(ops, previous, tau, params, dt, d, cur, self.substeps)
+        if self.waves is None:
+            s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, cur, self.substeps)
+        else:
+            s = self._integrate_in_waves(ops, previous, plant_tau, params, d, cur, stress["waves"], sim.t)
         # NaN compares False, so this also catches non-finite states; the diverged vehicle keeps its last state.
         ok = (ops.abs(s[4]) + ops.abs(s[5]) + ops.abs(s[6]) + ops.abs(s[7])) < RUNAWAY_SPEED
         if ops.batched:
@@ -298,6 +489,11 @@ class Simulation:
         k = self.n_sway_noise
         sim.disturbance = self.disturbance.step(ops, sim.disturbance, sim.t, dt, noise[:k])
         sim.current = self.current.step(ops, sim.current, sim.t, dt, noise[k:])
+        known = s
+        if self.navigation is not None:
+            nav, known, measurements = self.navigation.step(ops, stress["nav"], s, sim.t, dt, stress_noise)
+            stress["nav"], stress["estimate"] = tuple(nav), tuple(known)
+            stress["measurements"] = tuple(measurements[name] for name in MEASUREMENT_NAMES)
         sim.t = t = sim.t + dt
         sim.steps = sim.steps + 1
         task = self.task
@@ -335,7 +531,12 @@ class Simulation:
             cur_obs = self.current.value(ops, sim.current, t)
         else:
             d_obs = cur_obs = None
-        obs = self.observation(ops, sim, result.observation, d_obs, cur_obs)
+        task_obs = result.observation
+        if self.navigation is not None:  # the observation comes from the onboard navigation solution
+            seen = task.evaluate(ops, ref, sim.nav_progress, known, t)
+            sim.nav_progress = seen.progress
+            task_obs = seen.observation
+        obs = self.observation(ops, sim, task_obs, d_obs, cur_obs, known)
         return StepResult(obs, reward, terminated, success, failed, tau, d, cur, diverged)
 
     def episode_metrics(self, ops: Any, sim: SimState) -> dict[str, Any]:
@@ -366,4 +567,15 @@ class Simulation:
             "dt": self.dt, "substeps": self.substeps, "action_mode": self.action_mode,
             "thruster_lag": self.thruster_lag, "observe_disturbance": self.observe_disturbance,
             "max_depth": self.max_depth, "action_cost": self.action_cost,
+            "scenario": self.describe_scenario(),
         }
+
+    def describe_scenario(self) -> dict[str, Any]:
+        """The level and every resolved stressor (plain data; task options are in ``describe()["task"]``)."""
+
+        def spec(x: Any) -> Any:
+            return None if x is None else x.describe()
+
+        return {"level": self.scenario, "current": self.current.describe(), "disturbance": self.disturbance.describe(),
+                "waves": spec(self.waves), "mismatch": spec(self.mismatch), "loads": spec(self.loads),
+                "thruster_faults": spec(self.faults), "navigation": spec(self.navigation), "delay": self.delay}

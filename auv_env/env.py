@@ -6,6 +6,7 @@ current processes and a task, through :class:`auv_env.core.Simulation`, on plain
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any, ClassVar
 
@@ -17,7 +18,10 @@ from auv_env.core import FAILURE_NAMES, NOISE_BLOCK, Simulation, observation_spe
 from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 from auv_env.physics.thrusters import ThrusterLayout
+from auv_env.scenarios.levels import STRESSOR_KEYS, check_level, level_table
+from auv_env.sensing import MEASUREMENT_NAMES
 from auv_env.tasks import DepthHeadingTask, ObservationSpec, PathFollowingTask, StationKeepingTask, Task, WaypointTask
+from auv_env.validation import check_number
 from coefficients import CoefficientSet
 
 _COMMON_ARGUMENTS = """
@@ -38,6 +42,28 @@ _COMMON_ARGUMENTS = """
     * ``max_depth`` (50.0 m, Table 1's rated depth); ``action_cost`` (0.05).
     * ``time_limit``: steps before truncation (default: the registered ``max_episode_steps``; use
       ``auv_env.make(id, max_episode_steps=N)`` to change both); ``render_mode``: ``"rgb_array"`` or ``"human"``.
+
+    Benchmark stressors (all off by default; see ``auv_env.scenarios`` and the README's scenario section):
+
+    * ``scenario`` (``"nominal"``): a difficulty level, ``"nominal"``, ``"moderate"``, ``"hard"`` or ``"extreme"``,
+      that sets every stressor and the task's tightness from one table per task
+      (``auv_env.scenarios.level_table(id, level)``); an explicit keyword overrides its entry. The resolved values
+      are in ``info["scenario"]`` (at the reset and the episode's end) and ``simulation.describe()["scenario"]``.
+    * ``current``: also ``{"kind": "gauss_markov", ..., "step_time": (t0, t1), "step_speed": dv, "step_angle": a,
+      "vertical_std": s}`` (a step change at a random time; a vertical component).
+    * ``waves``: ``{"height": Hs, "period": T, "direction": None, "spectrum": "regular" | "jonswap", ...}``: wave
+      orbital velocities (linear theory, decaying with depth) as a time- and depth-varying current.
+    * ``mismatch``: ``k`` or ``{"k": k, "mass": bool, "I_z": bool, "thrust_gain": bool}``: log-uniform factors
+      ``x[1/k, k]`` on the plant's coefficients per episode (the controllers keep the nominal set).
+    * ``loads``: a fraction ``f`` or ``{"surge": f, "heave": f, "yaw": f}``: constant unknown loads up to ``f`` of
+      each axis' thrust authority per episode.
+    * ``thruster_faults``: ``{"gain_spread", "weak_loss", "lag_factor", "deadband", "failure", "failure_time",
+      "group"}``: gain errors, a weak thruster, slower response, a deadband, a failure at a random time.
+    * ``navigation``: ``None``/``"perfect"`` (the truth is observed), a preset (``"moderate"``, ``"hard"``,
+      ``"extreme"``) or a sensor data sheet (``auv_env.sensing.Navigation``): the observation is computed from the
+      onboard navigation solution (``navigation_estimate``); reward, termination and metrics use the truth.
+    * ``delay`` (0): the action acts ``delay`` control steps (0-3) after it is sent; the first ``delay`` steps
+      of an episode apply the zero action. ``pending_actions`` holds the actions sent but not yet applied.
 """
 
 _ACTION_SPACE = """
@@ -53,8 +79,15 @@ _ACTION_SPACE = """
 """
 
 _VERSION_HISTORY = """
-    * v0: initial release.
+    * v0: initial release. Later additions kept every default (and so every v0 result): adaptive RK4 sub-steps and
+      the divergence guard, the ``scenario`` levels and the stressor keywords (``waves``, ``mismatch``, ``loads``,
+      ``thruster_faults``, ``navigation``, ``delay``, current step changes, task tightness options).
 """
+
+
+def _unset(value: Any) -> bool:
+    """Whether a stressor keyword was left at its default (the level's entry applies)."""
+    return isinstance(value, str) and value == "default"
 
 
 def observation_table(specs: tuple[ObservationSpec, ...]) -> str:
@@ -79,6 +112,11 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     * ``time``: simulated seconds since the reset;
     * ``tau``, ``sway_disturbance_value``, ``current_value``: what acted on the plant in the last step (for
       diagnostics and tests; a fair controller does not read the disturbance).
+    * ``measurements``, ``navigation_estimate``: the navigation sensors' last readings and the onboard navigation
+      solution (with ``navigation`` on; without it the estimate is the true state);
+    * ``pending_actions``: actions sent but not yet applied (``(delay, action_dim)``, oldest first);
+    * ``loads``, ``thruster_gains``: the episode's unknown loads and each thruster's thrust factor (truth, for
+      analysis only).
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
@@ -88,21 +126,32 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     #: Most recent states kept for rendering (the track drawn in a frame).
     render_history: ClassVar[int] = 5000
 
-    def __init__(self, *, coefficients: Any = "hong2022", randomization: Any = None, perturbation: float | None = None,
-                 disturbance: Any = "ou", current: Any = "default", dt: float = 0.2, substeps: int = 1,
-                 action_mode: str = "wrench", thruster_lag: bool = True, thrusters: Any = None,
-                 observe_disturbance: bool = False, max_depth: float = 50.0, action_cost: float = 0.05,
+    def __init__(self, *, scenario: str | None = None, coefficients: Any = "hong2022", randomization: Any = None,
+                 perturbation: float | None = None, disturbance: Any = "default", current: Any = "default",
+                 dt: float = 0.2, substeps: int = 1, action_mode: str = "wrench", thruster_lag: bool = True,
+                 thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
+                 action_cost: float = 0.05, waves: Any = "default", mismatch: Any = "default", loads: Any = "default",
+                 thruster_faults: Any = "default", navigation: Any = "default", delay: Any = "default",
                  time_limit: int | None = None, render_mode: str | None = None, **task_kwargs: Any) -> None:
+        level = check_level("nominal" if scenario is None else scenario)
+        table = level_table(self.task_class.name, level)
+        given = {"current": current, "disturbance": disturbance, "waves": waves, "mismatch": mismatch,
+                 "loads": loads, "thruster_faults": thruster_faults, "navigation": navigation, "delay": delay}
+        stressors = {key: table[key] if _unset(value) else value for key, value in given.items()}
+        for key, value in table.items():  # the level's task tightness, unless given explicitly
+            if key not in STRESSOR_KEYS:
+                task_kwargs.setdefault(key, value)
         task = self._make_task(task_kwargs)
         self.simulation = Simulation(
-            task, coefficients=coefficients, randomization=randomization, perturbation=perturbation,
-            disturbance=disturbance, current=self.default_current if current == "default" else current, dt=dt,
+            task, coefficients=coefficients, randomization=randomization, perturbation=perturbation, dt=dt,
             substeps=substeps, action_mode=action_mode, thruster_lag=thruster_lag, thrusters=thrusters,
-            observe_disturbance=observe_disturbance, max_depth=max_depth, action_cost=action_cost)
+            observe_disturbance=observe_disturbance, max_depth=max_depth, action_cost=action_cost, scenario=level,
+            **stressors)
+        self._scenario_info = self.simulation.describe_scenario()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        if time_limit is not None and not (isinstance(time_limit, int) and time_limit > 0):
-            raise ValueError(f"time_limit must be a positive integer number of steps, got {time_limit!r}")
+        if time_limit is not None:
+            time_limit = check_number("time_limit", time_limit, 1, 10**7, "steps", integer=True)
         self.render_mode = render_mode
         self._time_limit = time_limit
         sim = self.simulation
@@ -172,6 +221,50 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         """
         return self._time_limit if self._time_limit is not None else self.default_max_episode_steps
 
+    @property
+    def navigation_estimate(self) -> np.ndarray:
+        """The onboard navigation solution ``[x, y, z, psi, u, v, w, r]`` the observation is computed from (a copy).
+
+        Without ``navigation`` it is the true state.
+        """
+        self._require_reset()
+        if self.simulation.navigation is None:
+            return self.state
+        return np.array(self._sim_state.stress["estimate"], dtype=np.float64)
+
+    @property
+    def measurements(self) -> dict[str, float]:
+        """The navigation sensors' readings of the last step (at the reset: the first readings); ``{}`` without them.
+
+        Keys: ``dvl_u, dvl_v, dvl_w, dvl_valid, depth, heading, yaw_rate, fix_x, fix_y, fix_valid`` (validity flags
+        1.0 / 0.0; see :mod:`auv_env.sensing.navigation`).
+        """
+        self._require_reset()
+        if self.simulation.navigation is None:
+            return {}
+        return {name: float(v) for name, v in zip(MEASUREMENT_NAMES, self._sim_state.stress["measurements"])}
+
+    @property
+    def pending_actions(self) -> np.ndarray:
+        """Normalised actions sent but not yet applied, ``(delay, action_dim)``, oldest first (applied next)."""
+        self._require_reset()
+        sim = self.simulation
+        pending = self._sim_state.stress.get("pending", ())
+        return np.array(pending, dtype=np.float64).reshape(sim.delay, sim.action_dim)
+
+    @property
+    def loads(self) -> np.ndarray:
+        """The episode's unknown loads ``(L_X, L_Z, L_N)`` in (N, N, N m) (zeros without ``loads``; truth)."""
+        self._require_reset()
+        return np.array(self._sim_state.stress.get("loads", (0.0, 0.0, 0.0)), dtype=np.float64)
+
+    @property
+    def thruster_gains(self) -> np.ndarray:
+        """Each thruster's thrust factor now (faults, the mismatch's thrust gain; ones without them; truth)."""
+        self._require_reset()
+        gains = self.simulation.thruster_gains(FLOAT_OPS, self._sim_state)
+        return np.ones(self.simulation.layout.count) if gains is None else np.array(gains, dtype=np.float64)
+
     def _require_reset(self) -> None:
         if self._sim_state is None:
             raise RuntimeError("call reset() before using the environment")
@@ -190,6 +283,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         self._params = dynamics.model_parameters(self._episode.coefficients)
         self._noise = self._episode.noise.tolist() if self._episode.noise is not None else None
         self._noise_index = 0
+        self._stress_noise = self._episode.stress_noise.tolist() if self._episode.stress_noise is not None else None
         self._done = False
         self._limit = self.time_limit
         self.tau = (0.0, 0.0, 0.0)
@@ -199,7 +293,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.render_mode is not None:
             self._history = [self._sim_state.state]
             self._times = [0.0]
-        return obs, {"coefficients": self._episode.coefficients}
+        return obs, {"coefficients": self._episode.coefficients, "scenario": copy.deepcopy(self._scenario_info)}
 
     def _action_values(self, action: Any) -> list[float]:
         if isinstance(action, np.ndarray) and action.ndim == 1:
@@ -222,14 +316,22 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
             raise RuntimeError("the episode has ended (terminated or truncated): call reset() before step()")
         a = self._action_values(action)
         noise: list[float] = []
-        if self._noise is not None:
-            if self._noise_index == NOISE_BLOCK:
-                self._noise = self.np_random.standard_normal((NOISE_BLOCK, self.simulation.n_noise)).tolist()
+        stress_noise: list[float] = []
+        if self._noise is not None or self._stress_noise is not None:
+            if self._noise_index == NOISE_BLOCK:  # refill: the env's generator first, then the scenario's
+                if self._noise is not None:
+                    self._noise = self.np_random.standard_normal((NOISE_BLOCK, self.simulation.n_noise)).tolist()
+                if self._stress_noise is not None:
+                    self._stress_noise = self._episode.stress_rng.standard_normal(
+                        (NOISE_BLOCK, self.simulation.n_stress_noise)).tolist()
                 self._noise_index = 0
-            noise = self._noise[self._noise_index]
+            if self._noise is not None:
+                noise = self._noise[self._noise_index]
+            if self._stress_noise is not None:
+                stress_noise = self._stress_noise[self._noise_index]
             self._noise_index += 1
         sim_state = self._sim_state
-        result = self.simulation.step(FLOAT_OPS, sim_state, self._params, self._episode.ref, a, noise)
+        result = self.simulation.step(FLOAT_OPS, sim_state, self._params, self._episode.ref, a, noise, stress_noise)
         self.tau, self.sway_disturbance_value, self.current_value = result.tau, result.disturbance, result.current
         terminated = bool(result.terminated)
         truncated = (not terminated) and sim_state.steps >= self._limit
@@ -241,6 +343,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
             metrics = self.simulation.episode_metrics(FLOAT_OPS, sim_state)
             info["episode_metrics"] = metrics
             info["is_success"] = bool(metrics["success"])
+            info["scenario"] = copy.deepcopy(self._scenario_info)
         if self.render_mode is not None:
             self._history.append(sim_state.state)
             self._times.append(sim_state.t)

@@ -19,6 +19,7 @@ Infos are dicts of arrays with ``_key`` masks (Gymnasium's vector convention): `
 
 from __future__ import annotations
 
+import copy
 from typing import Any, ClassVar
 
 import numpy as np
@@ -30,6 +31,7 @@ from auv_env.core import FAILURE_NAMES, NOISE_BLOCK, Episode, SimState, Simulati
 from auv_env.env import AUVEnv, DepthHeadingEnv, PathFollowingEnv, StationKeepingEnv, WaypointEnv
 from auv_env.ops import ArrayOps
 from auv_env.physics import dynamics
+from auv_env.sensing import MEASUREMENT_NAMES
 from coefficients import CoefficientSet
 
 _SIM_FIELDS = ("path_length", "control_energy", "thruster_energy", "saturated_time", "reached", "failed", "failure",
@@ -123,6 +125,48 @@ class AUVVectorEnv(VectorEnv):
         self._require_reset()
         return [dict(ep.ref) for ep in self._episodes]
 
+    @property
+    def navigation_estimate(self) -> np.ndarray:
+        """Onboard navigation solutions, ``(N, 8)`` (the true states without ``navigation``), a copy."""
+        self._require_reset()
+        if self.simulation.navigation is None:
+            return self.state
+        return np.stack(self._sim.stress["estimate"], axis=1)
+
+    @property
+    def measurements(self) -> dict[str, np.ndarray]:
+        """The navigation sensors' last readings, each an ``(N,)`` array (``{}`` without ``navigation``)."""
+        self._require_reset()
+        if self.simulation.navigation is None:
+            return {}
+        return {name: np.array(v, dtype=float) for name, v in zip(MEASUREMENT_NAMES, self._sim.stress["measurements"])}
+
+    @property
+    def pending_actions(self) -> np.ndarray:
+        """Actions sent but not yet applied, ``(N, delay, action_dim)``, oldest first."""
+        self._require_reset()
+        sim = self.simulation
+        pending = self._sim.stress.get("pending", ())
+        if not pending:
+            return np.zeros((self.num_envs, 0, sim.action_dim))
+        return np.stack(pending, axis=1).reshape(self.num_envs, sim.delay, sim.action_dim)
+
+    @property
+    def loads(self) -> np.ndarray:
+        """Each sub-environment's unknown loads ``(N, 3)`` (N, N, N m; zeros without ``loads``)."""
+        self._require_reset()
+        loads = self._sim.stress.get("loads")
+        return np.zeros((self.num_envs, 3)) if loads is None else np.stack(loads, axis=1)
+
+    @property
+    def thruster_gains(self) -> np.ndarray:
+        """Each thruster's thrust factor now, ``(N, n_thrusters)`` (ones without faults)."""
+        self._require_reset()
+        gains = self.simulation.thruster_gains(self._ops, self._sim)
+        if gains is None:
+            return np.ones((self.num_envs, self.simulation.layout.count))
+        return np.stack(np.broadcast_arrays(*gains), axis=1).astype(float)
+
     def _require_reset(self) -> None:
         if self._sim is None:
             raise RuntimeError("call reset() before using the environment")
@@ -141,6 +185,9 @@ class AUVVectorEnv(VectorEnv):
         state.current = tuple(np.array([s.current[j] for s in scalar], dtype=float)
                               for j in range(sim.current.state_dim))
         state.progress = {k: np.array([s.progress[k] for s in scalar]) for k in scalar[0].progress}
+        state.nav_progress = {k: np.array([s.nav_progress[k] for s in scalar]) for k in scalar[0].nav_progress}
+        state.stress = {key: tuple(np.array([s.stress[key][j] for s in scalar], dtype=float)
+                                   for j in range(len(comps))) for key, comps in scalar[0].stress.items()}
         state.squared_errors = tuple(np.zeros(n) for _ in task.error_names)
         for name in _SIM_FIELDS:
             state.__setattr__(name, np.array([getattr(s, name) for s in scalar]))
@@ -153,6 +200,7 @@ class AUVVectorEnv(VectorEnv):
             *(dynamics.model_parameters(ep.coefficients) for ep in episodes))))
         k = sim.n_noise
         self._noise = np.stack([ep.noise for ep in episodes]) if k else None
+        self._stress_noise = np.stack([ep.stress_noise for ep in episodes]) if sim.n_stress_noise else None
         self._noise_index = np.zeros(n, dtype=np.int64)
         self._episodes = list(episodes)
 
@@ -171,6 +219,11 @@ class AUVVectorEnv(VectorEnv):
             arr[i] = value
         for key, value in fresh.progress.items():
             st.progress[key][i] = value
+        for key, value in fresh.nav_progress.items():
+            st.nav_progress[key][i] = value
+        for key, comps in fresh.stress.items():
+            for arr, value in zip(st.stress[key], comps):
+                arr[i] = value
         for arr in st.squared_errors:
             arr[i] = 0.0
         for name in _SIM_FIELDS:
@@ -181,7 +234,9 @@ class AUVVectorEnv(VectorEnv):
             arr[i] = value
         if self._noise is not None:
             self._noise[i] = ep.noise
-            self._noise_index[i] = 0
+        if self._stress_noise is not None:
+            self._stress_noise[i] = ep.stress_noise
+        self._noise_index[i] = 0
         self._episodes[i] = ep
 
     def _ensure_arrays(self) -> None:
@@ -198,6 +253,19 @@ class AUVVectorEnv(VectorEnv):
         st.disturbance = tuple(full(v) for v in st.disturbance)
         st.current = tuple(full(v) for v in st.current)
         st.progress = {k: full(v) for k, v in st.progress.items()}
+        st.nav_progress = {k: full(v) for k, v in st.nav_progress.items()}
+        seen: set[int] = set()
+        stress = {}
+        for key, comps in st.stress.items():  # every component its own writable array (no aliases)
+            out = []
+            for v in comps:
+                arr = full(v)
+                if id(arr) in seen:
+                    arr = arr.copy()
+                seen.add(id(arr))
+                out.append(arr)
+            stress[key] = tuple(out)
+        st.stress = stress
         for name in _SIM_FIELDS:
             setattr(st, name, full(getattr(st, name)))
 
@@ -236,7 +304,7 @@ class AUVVectorEnv(VectorEnv):
         self._prev_done[:] = False
         obs = self._observation_array(self.simulation.initial_observation(self._ops, self._sim, self._ref))
         info = {"coefficients": np.array([ep.coefficients for ep in episodes], dtype=object),
-                "_coefficients": np.ones(n, dtype=bool)}
+                "_coefficients": np.ones(n, dtype=bool), "scenario": copy.deepcopy(self._template._scenario_info)}
         self.tau = np.zeros((n, 3))
         return obs, info
 
@@ -258,15 +326,25 @@ class AUVVectorEnv(VectorEnv):
         a = self._actions(actions)
         resetting = self._prev_done.copy()
         noise: list[np.ndarray] = []
-        if self._noise is not None:
+        stress_noise: list[np.ndarray] = []
+        if self._noise is not None or self._stress_noise is not None:
             refill = np.flatnonzero((self._noise_index == NOISE_BLOCK) & ~resetting)
-            for i in refill:
-                self._noise[i] = self._rngs[i].standard_normal((NOISE_BLOCK, sim.n_noise))
+            for i in refill:  # the sub-env's generator first, then its episode's scenario generator (as single)
+                if self._noise is not None:
+                    self._noise[i] = self._rngs[i].standard_normal((NOISE_BLOCK, sim.n_noise))
+                if self._stress_noise is not None:
+                    self._stress_noise[i] = self._episodes[i].stress_rng.standard_normal(
+                        (NOISE_BLOCK, sim.n_stress_noise))
                 self._noise_index[i] = 0
-            rows = self._noise[ops.rows, np.minimum(self._noise_index, NOISE_BLOCK - 1)]
-            noise = [rows[:, j] for j in range(sim.n_noise)]
+            index = np.minimum(self._noise_index, NOISE_BLOCK - 1)
+            if self._noise is not None:
+                rows = self._noise[ops.rows, index]
+                noise = [rows[:, j] for j in range(sim.n_noise)]
+            if self._stress_noise is not None:
+                rows = self._stress_noise[ops.rows, index]
+                stress_noise = [rows[:, j] for j in range(sim.n_stress_noise)]
             self._noise_index += ~resetting
-        result = sim.step(ops, self._sim, self._params, self._ref, a, noise)
+        result = sim.step(ops, self._sim, self._params, self._ref, a, noise, stress_noise)
         self._ensure_arrays()
         st = self._sim
         terminated = np.asarray(result.terminated, dtype=bool) & ~resetting
