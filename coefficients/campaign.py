@@ -49,6 +49,7 @@ import numpy as np
 
 from coefficients.io import check_keys, read_toml
 from coefficients.schema import CoefficientError
+from coefficients.schema import format_toml_value as _fmt
 
 AXES = ("x", "y", "z")
 PMM_MODES = ("surge", "sway", "heave", "yaw")
@@ -153,8 +154,19 @@ def _number(value: Any, where: str, key: str, positive: bool = False) -> float:
 
 def read_csv(path: Path, columns: tuple[str, ...], where: str, min_points: int) -> dict[str, np.ndarray]:
     """Read a CSV with a header row; check the columns, numbers and point count (errors name file and line)."""
+    if path.is_dir():
+        raise CampaignError(f"{where}: {path} is a directory, expected a CSV file")
     if not path.is_file():
         raise CampaignError(f"{where}: file {path} does not exist")
+    try:
+        return _read_csv(path, columns, where, min_points)
+    except UnicodeDecodeError as exc:
+        raise CampaignError(f"{where}: {path} is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise CampaignError(f"{where}: cannot read {path}: {exc.strerror or exc}") from None
+
+
+def _read_csv(path: Path, columns: tuple[str, ...], where: str, min_points: int) -> dict[str, np.ndarray]:
     with path.open(newline="", encoding="utf-8") as handle:
         reader = csv.reader(handle)
         try:
@@ -184,6 +196,13 @@ def read_csv(path: Path, columns: tuple[str, ...], where: str, min_points: int) 
     return {c: data[:, j] for j, c in enumerate(columns)}
 
 
+def _file(entry: Mapping[str, Any], where: str) -> str:
+    name = entry["file"]
+    if not isinstance(name, str) or not name.strip():
+        raise CampaignError(f"{where}: file must be a file name (a string), got {name!r}")
+    return name
+
+
 def _entries(data: Mapping[str, Any], key: str, origin: str) -> list[Mapping[str, Any]]:
     entries = data.get(key, [])
     if not isinstance(entries, list) or not all(isinstance(e, Mapping) for e in entries):
@@ -200,6 +219,9 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
     """
     folder = Path(folder)
     toml_path = folder / "campaign.toml"
+    if not folder.is_dir():
+        raise CampaignError(f"{folder}: not a campaign folder (" + ("a file" if folder.exists() else "no such folder")
+                            + "); expected a folder with campaign.toml")
     if not toml_path.is_file():
         raise CampaignError(f"{folder}: no campaign.toml in this folder")
     data = read_toml(toml_path)
@@ -228,13 +250,13 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
         direction = entry.get("direction")
         if direction not in (None, "+", "-"):
             raise CampaignError(f"{where}: direction must be '+' or '-', got {direction!r}")
-        cols = read_csv(folder / entry["file"], ("speed", "force"), where, MIN_POINTS["towing"])
+        cols = read_csv(folder / _file(entry, where), ("speed", "force"), where, MIN_POINTS["towing"])
         campaign.towing.append(TowingTest(entry["axis"], entry["file"], cols["speed"], cols["force"], direction))
 
     for i, entry in enumerate(_entries(data, "rotating_arm", origin)):
         where = f"{origin} rotating_arm[{i}]"
         check_keys(entry, ("file",), (), where, CampaignError)
-        cols = read_csv(folder / entry["file"], ("radius", "speed", "moment"), where, MIN_POINTS["rotating_arm"])
+        cols = read_csv(folder / _file(entry, where), ("radius", "speed", "moment"), where, MIN_POINTS["rotating_arm"])
         if np.any(cols["radius"] <= 0):
             raise CampaignError(f"{where}: {entry['file']}: radii must be > 0")
         campaign.rotating_arm.append(RotatingArmTest(entry["file"], cols["radius"], cols["speed"], cols["moment"]))
@@ -248,7 +270,7 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
         frequency = _number(entry["frequency"], where, "frequency", positive=True)
         speed = _number(entry["speed"], where, "speed")
         load_name = "moment" if entry["mode"] == "yaw" else "force"
-        cols = read_csv(folder / entry["file"], ("time", load_name), where, MIN_POINTS["pmm"])
+        cols = read_csv(folder / _file(entry, where), ("time", load_name), where, MIN_POINTS["pmm"])
         time = cols["time"]
         steps = np.diff(time)
         if np.any(steps <= 0):
@@ -268,8 +290,6 @@ def load_campaign(folder: str | os.PathLike[str]) -> Campaign:
 
 def write_campaign(campaign: Campaign, folder: str | os.PathLike[str]) -> Path:
     """Write a campaign folder (``campaign.toml`` and its CSV files)."""
-    from coefficients.io import _fmt
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     lines = ["# Captive-test campaign (format: coefficients/campaign.py)", "[vehicle]"]

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy import stats
 
 from coefficients.campaign import (
     PMM_COEFFICIENTS,
@@ -86,8 +87,8 @@ class Fit:
 
 
 def least_squares(A: np.ndarray, y: np.ndarray, names: Sequence[str], source: str,
-                  sigma: np.ndarray | None = None) -> Fit:
-    """(Weighted) linear least squares with a covariance from the reduced chi-square.
+                  sigma: np.ndarray | None = None, groups: np.ndarray | None = None) -> Fit:
+    """(Weighted) linear least squares with a covariance from the reduced chi-square or per-run residual blocks.
 
     Args:
         A: Design matrix (n, p).
@@ -95,6 +96,13 @@ def least_squares(A: np.ndarray, y: np.ndarray, names: Sequence[str], source: st
         names: Column names.
         source: Label for reports.
         sigma: Optional per-row noise standard deviations (relative weights).
+        groups: Optional run label per row. Rows of one run may share correlated noise (a carriage vibration,
+            a per-run bias); the covariance is then the cluster-robust sandwich over runs
+            ``(A'WA)^-1 (sum_g A_g'W e_g e_g'W A_g) (A'WA)^-1`` with each run's residuals corrected for its
+            leverage (CR2, Bell & McCaffrey 2002: few runs carry much of the information), which needs no model
+            of the correlation within a run. Without
+            ``groups`` every row is independent with the weighted noise level and the covariance is
+            ``(A'WA)^-1`` times the reduced chi-square.
     """
     A = np.asarray(A, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -108,12 +116,92 @@ def least_squares(A: np.ndarray, y: np.ndarray, names: Sequence[str], source: st
         raise CoefficientError(f"{source}: the data do not determine {list(names)} independently (rank {rank} < {p})")
     resid_w = yw - Aw @ beta
     dof = n - p
-    scale = float(resid_w @ resid_w) / dof
-    covariance = np.linalg.inv(Aw.T @ Aw) * scale
+    bread = np.linalg.inv(Aw.T @ Aw)
+    labels = None if groups is None else np.unique(np.asarray(groups), return_inverse=True)[1]
+    if labels is not None and labels.max() + 1 > p + 1:
+        G = int(labels.max()) + 1
+        root = np.linalg.cholesky(bread)
+        scores = np.zeros((G, p))
+        for g in range(G):
+            rows = labels == g
+            Ag, eg = Aw[rows], resid_w[rows]
+            # CR2 (Bell & McCaffrey): undo the shrinkage of a run's residuals by its own leverage,
+            # e_g <- (I - H_gg)^(-1/2) e_g with H_gg = A_g (A'A)^-1 A_g' (rank <= p, done in its eigenbasis)
+            U, S, _ = np.linalg.svd(Ag @ root, full_matrices=False)
+            lev = np.clip(S * S, 0.0, 1.0 - 1e-12)
+            eg = eg + U @ ((1.0 / np.sqrt(1.0 - lev) - 1.0) * (U.T @ eg))
+            scores[g] = Ag.T @ eg
+        covariance = bread @ (scores.T @ scores) @ bread
+    else:
+        covariance = bread * float(resid_w @ resid_w) / dof
     resid = y - A @ beta
     total = float(y @ y)
     r2 = 1.0 - float(resid @ resid) / total if total > 0 else 1.0
     return Fit(tuple(names), beta, covariance, r2, float(np.sqrt(np.mean(resid * resid))), n, source)
+
+
+def run_blocks_fit(blocks: Sequence[tuple[np.ndarray, np.ndarray, float, bool]], names: Sequence[str],
+                   source: str) -> Fit:
+    """Weighted least squares over blocks of rows, with the error model of a real tank.
+
+    Each block is ``(A, y, sigma, is_run)``. Steady-test points (``is_run`` False) are independent with noise
+    ``sigma``. A time-series run (``is_run`` True, a PMM run) gets its own offset (a per-run bias: tare drift,
+    a zero error) as a nuisance column, and its noise may be correlated in time (a carriage vibration): after a
+    first pass, each run's residuals give its lag-one autocorrelation ``rho`` and the run is prewhitened as
+    AR(1) (Prais-Winsten, ``x_t - rho x_{t-1}``) and reweighted by its innovation level before the final fit.
+    With white noise ``rho`` is ~0 and this is the plain weighted fit. Covariance: reduced chi-square.
+    """
+    p = len(names)
+    runs = [i for i, b in enumerate(blocks) if b[3]]
+    offset_col = {i: p + k for k, i in enumerate(runs)}
+    width = p + len(runs)
+
+    def stack(rhos: dict[int, float], sig: dict[int, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        As, ys, ss = [], [], []
+        for i, (A, y, sigma, is_run) in enumerate(blocks):
+            full = np.zeros((len(y), width))
+            full[:, :p] = A
+            if is_run:
+                full[:, offset_col[i]] = 1.0
+                rho = rhos.get(i, 0.0)
+                if rho:
+                    tr = full.copy()
+                    tr[1:] -= rho * full[:-1]
+                    tr[0] *= math.sqrt(1.0 - rho * rho)
+                    yt = np.asarray(y, dtype=float).copy()
+                    yt[1:] -= rho * y[:-1]
+                    yt[0] *= math.sqrt(1.0 - rho * rho)
+                    full, y = tr, yt
+            As.append(full)
+            ys.append(y)
+            ss.append(np.full(len(y), sig.get(i, sigma)))
+        return np.vstack(As), np.concatenate(ys), np.concatenate(ss)
+
+    A, y, sigma = stack({}, {})
+    first = least_squares(A, y, tuple(names) + tuple(f"offset {i}" for i in runs), source, sigma)
+    rhos, sig = {}, {}
+    for i in runs:
+        Ab, yb, s0, _ = blocks[i]
+        full = np.zeros((len(yb), width))
+        full[:, :p] = Ab
+        full[:, offset_col[i]] = 1.0
+        e = yb - full @ first.values
+        rho = float(np.clip((e[1:] @ e[:-1]) / max(float(e @ e), 1e-300), 0.0, 0.99))
+        rhos[i] = rho
+        innov = e[1:] - rho * e[:-1]
+        sig[i] = _floor(float(np.sqrt(np.mean(innov * innov))), yb) if len(innov) else s0
+    A, y, sigma = stack(rhos, sig)
+    fit = least_squares(A, y, tuple(names) + tuple(f"offset {i}" for i in runs), source, sigma)
+    # report the coefficients only, with the R^2 and residual RMS of the untransformed data
+    A0 = np.vstack([b[0] for b in blocks])
+    y0 = np.concatenate([b[1] for b in blocks])
+    off = np.concatenate([np.full(len(b[1]), fit.values[offset_col[i]] if b[3] else 0.0)
+                          for i, b in enumerate(blocks)])
+    resid = y0 - A0 @ fit.values[:p] - off
+    total = float(y0 @ y0)
+    r2 = 1.0 - float(resid @ resid) / total if total > 0 else 1.0
+    return Fit(tuple(names), fit.values[:p], fit.covariance[:p, :p], r2, float(np.sqrt(np.mean(resid * resid))),
+               len(y0), source)
 
 
 # -- steady tests -------------------------------------------------------------------------------------
@@ -169,8 +257,12 @@ def fit_pmm_harmonic(runs: Sequence[PMMRun]) -> tuple[Fit, Fit, list[Harmonics]]
     a_w = np.array([h.run.amplitude * h.run.omega for h in harmonics])
     fs = np.array([h.Fs for h in harmonics])
     fc = np.array([h.Fc for h in harmonics])
-    added = least_squares(a_w2[:, None], fs, (acc_name,), f"pmm {mode} harmonic (in-phase)")
-    linear = least_squares(a_w[:, None], fc, (lin_name,), f"pmm {mode} harmonic (quadrature)")
+    # runs are independent, but their noise differs (2 % of a larger load at higher frequency): weight each
+    # run by its own Fourier standard error; the reduced chi-square over runs sets the scale
+    s_fs = np.array([max(h.std[1], 1e-12 * max(abs(h.Fs), 1.0)) for h in harmonics])
+    s_fc = np.array([max(h.std[2], 1e-12 * max(abs(h.Fc), 1.0)) for h in harmonics])
+    added = least_squares(a_w2[:, None], fs, (acc_name,), f"pmm {mode} harmonic (in-phase)", s_fs)
+    linear = least_squares(a_w[:, None], fc, (lin_name,), f"pmm {mode} harmonic (quadrature)", s_fc)
     return added, linear, harmonics
 
 
@@ -183,10 +275,8 @@ def pmm_regressors(run: PMMRun) -> np.ndarray:
 def fit_pmm_time_domain(runs: Sequence[PMMRun]) -> Fit:
     """Least squares of the load time series on the motion regressors, over all runs of one mode."""
     mode = runs[0].mode
-    A = np.vstack([pmm_regressors(r) for r in runs])
-    y = np.concatenate([r.load for r in runs])
-    sigma = np.concatenate([np.full(len(r.time), _floor(harmonic_fit(r).noise_rms, r.load)) for r in runs])
-    return least_squares(A, y, PMM_COEFFICIENTS[mode], f"pmm {mode} time domain ({len(runs)} runs)", sigma)
+    blocks = [(pmm_regressors(r), r.load, _floor(harmonic_fit(r).noise_rms, r.load), True) for r in runs]
+    return run_blocks_fit(blocks, PMM_COEFFICIENTS[mode], f"pmm {mode} time domain ({len(runs)} runs)")
 
 
 def _floor(noise: float, signal: np.ndarray) -> float:
@@ -203,14 +293,14 @@ def combined_axis_fit(campaign: Campaign, axis: str) -> Fit | None:
     """
     mode = AXIS_MODES[axis]
     names = PMM_COEFFICIENTS[mode]
-    rows, ys, sigmas, sources = [], [], [], []
+    blocks: list[tuple[np.ndarray, np.ndarray, float, bool]] = []
+    sources = []
     if axis == "yaw":
         for test in campaign.rotating_arm:
             fit = fit_rotating_arm(test)
             r = test.yaw_rate
-            rows.append(np.column_stack([np.zeros_like(r), r, r * np.abs(r)]))
-            ys.append(test.moment)
-            sigmas.append(np.full(len(r), _floor(fit.residual_rms * math.sqrt(fit.n / (fit.n - 2)), test.moment)))
+            sigma = _floor(fit.residual_rms * math.sqrt(fit.n / (fit.n - 2)), test.moment)
+            blocks.append((np.column_stack([np.zeros_like(r), r, r * np.abs(r)]), test.moment, sigma, False))
             sources.append(f"rotating arm ({test.file})")
     else:
         for test in campaign.towing:
@@ -218,26 +308,38 @@ def combined_axis_fit(campaign: Campaign, axis: str) -> Fit | None:
                 continue
             fit = fit_towing(test)
             u = test.speed
-            rows.append(np.column_stack([np.zeros_like(u), u, u * np.abs(u)]))
-            ys.append(test.force)
-            sigmas.append(np.full(len(u), _floor(fit.residual_rms * math.sqrt(fit.n / (fit.n - 2)), test.force)))
+            sigma = _floor(fit.residual_rms * math.sqrt(fit.n / (fit.n - 2)), test.force)
+            blocks.append((np.column_stack([np.zeros_like(u), u, u * np.abs(u)]), test.force, sigma, False))
             sources.append(test.label)
     runs = [r for r in campaign.pmm if r.mode == mode]
     for run in runs:
-        rows.append(pmm_regressors(run))
-        ys.append(run.load)
-        sigmas.append(np.full(len(run.time), _floor(harmonic_fit(run).noise_rms, run.load)))
+        blocks.append((pmm_regressors(run), run.load, _floor(harmonic_fit(run).noise_rms, run.load), True))
     if runs:
         sources.append(f"pmm {mode} ({len(runs)} runs)")
-    if not rows:
+    if not blocks:
         return None
-    A, y, sigma = np.vstack(rows), np.concatenate(ys), np.concatenate(sigmas)
+    A = np.vstack([b[0] for b in blocks])
     keep = [j for j in range(3) if np.any(A[:, j] != 0.0)]
-    return least_squares(A[:, keep], y, tuple(names[j] for j in keep), f"combined {axis}: " + ", ".join(sources),
-                         sigma)
+    return run_blocks_fit([(b[0][:, keep], b[1], b[2], b[3]) for b in blocks], tuple(names[j] for j in keep),
+                          f"combined {axis}: " + ", ".join(sources))
 
 
 # -- the whole estimate -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Finding:
+    """One plausibility problem of an estimate.
+
+    Attributes:
+        name: The coefficient or fit it concerns.
+        kind: ``"sign"``, ``"r2"``, ``"disagreement"`` or ``"non-finite"``.
+        message: One line naming the culprit and the numbers.
+    """
+
+    name: str
+    kind: str
+    message: str
+
+
 @dataclass
 class EstimationReport:
     """Everything an estimate computed, for the CLI's report and plots."""
@@ -247,11 +349,74 @@ class EstimationReport:
     harmonics: dict[str, list[Harmonics]] = field(default_factory=dict)  # by PMM mode
     chosen: dict[str, str] = field(default_factory=dict)         # coefficient -> label of the fit it came from
     from_prior: list[str] = field(default_factory=list)
+    warnings: list[Finding] = field(default_factory=list)        # from :func:`plausibility`
 
     def summary(self) -> dict[str, Any]:
         """Plain-data summary."""
         return {"method": self.method, "fits": {k: f.summary() for k, f in self.fits.items()},
-                "chosen": self.chosen, "from_prior": self.from_prior}
+                "chosen": self.chosen, "from_prior": self.from_prior,
+                "warnings": [{"name": w.name, "kind": w.kind, "message": w.message} for w in self.warnings]}
+
+
+#: Fits whose estimates are biased by construction (the quadratic leak) or repeat other fits' data; they take no
+#: part in the cross-source agreement check.
+_NOT_COMPARED = ("harmonic (quadrature)", "combined", "steady")
+#: Significance of a wrong sign and of a disagreement between sources, in standard errors.
+SIGNIFICANCE = 3.0
+
+
+def plausibility(result: CoefficientSet | None, report: EstimationReport) -> list[Finding]:
+    """Physically implausible parts of an estimate, by name.
+
+    * a damping derivative that is positive, or an added-mass derivative that is positive, in the result or
+      (by more than :data:`SIGNIFICANCE` standard errors) in any single fit;
+    * a fit whose R^2 is far below the others' (below ``min(0.9, median - 0.05)``);
+    * two sources of one coefficient (towing per direction, rotating arm, PMM time domain, PMM in-phase
+      harmonic) that disagree by more than :data:`SIGNIFICANCE` combined standard errors - more where a
+      source has few points (Student t) or many pairs are compared (Bonferroni at 1 %);
+    * a non-finite estimate or standard error.
+    """
+    found: list[Finding] = []
+    for label, fit in report.fits.items():
+        for name, value, std in zip(fit.names, fit.values, fit.std):
+            if not (math.isfinite(value) and math.isfinite(std)):
+                found.append(Finding(name, "non-finite", f"{label}: {name} = {value!r} +- {std!r} is not finite"))
+            elif value > SIGNIFICANCE * std and value > 0:
+                kind = "added-mass" if name.endswith("dot") else "damping"
+                found.append(Finding(name, "sign", f"{label}: {name} = {value:+.4g} (std {std:.2g}) has the wrong "
+                                                   f"sign for a {kind} derivative (expected <= 0)"))
+    if result is not None:
+        for name in HYDRODYNAMIC_NAMES:
+            if name.endswith("dot") and getattr(result, name) > 0:
+                found.append(Finding(name, "sign", f"result: {name} = {getattr(result, name):+.4g} > 0: negative "
+                                                   "added mass is implausible for a submerged body"))
+    r2 = {label: fit.r2 for label, fit in report.fits.items() if "quadrature" not in label}  # leak: by design
+    if len(r2) >= 2:
+        median = float(np.median(list(r2.values())))
+        bound = min(0.9, median - 0.05)
+        for label, value in r2.items():
+            if not math.isfinite(value) or value < bound:
+                found.append(Finding(label, "r2", f"{label}: R^2 = {value:.4f}, far below the other fits "
+                                                  f"(median {median:.4f})"))
+    sources: dict[str, list[tuple[str, float, float]]] = {}
+    for label, fit in report.fits.items():
+        if any(tag in label for tag in _NOT_COMPARED):
+            continue
+        for name, value, std in zip(fit.names, fit.values, fit.std):
+            sources.setdefault(name, []).append((label, float(value), float(std)))
+    pairs = [(name, entries[i], entries[j]) for name, entries in sources.items()
+             for i in range(len(entries)) for j in range(i + 1, len(entries))]
+    for name, (la, a, sa), (lb, b, sb) in pairs:
+        # >= 3 standard errors, and more where the standard errors rest on few points (Student t) or many
+        # pairs are compared (Bonferroni): an honest campaign is flagged in about 1 % of cases
+        dof = max(min(report.fits[la].n, report.fits[lb].n) - len(report.fits[la].names), 1)
+        bound = max(SIGNIFICANCE, float(stats.t.ppf(1.0 - 0.005 / len(pairs), dof)))
+        gap = abs(a - b)
+        if gap > bound * math.hypot(sa, sb) and gap > 1e-6 * max(abs(a), abs(b)):
+            found.append(Finding(name, "disagreement",
+                                 f"{name}: {la} gives {a:.4g} +- {sa:.2g} but {lb} gives {b:.4g} +- {sb:.2g} "
+                                 f"({gap / math.hypot(sa, sb):.1f} standard errors apart, bound {bound:.1f})"))
+    return found
 
 
 def estimate(campaign: Campaign, prior: CoefficientSet | None = None, method: str = "combined",
@@ -350,5 +515,9 @@ def estimate(campaign: Campaign, prior: CoefficientSet | None = None, method: st
             **vehicle, density=campaign.density,
             **values, notes=notes, uncertainty=Uncertainty(names, tuple(map(tuple, cov))) if names else None)
     except CoefficientError as exc:
-        raise CoefficientError(f"the estimate is not a valid coefficient set: {exc}") from None
+        report.warnings = plausibility(None, report)
+        why = "; ".join(w.message for w in report.warnings[:3])
+        raise CoefficientError(f"the estimate is not a valid coefficient set: {exc}" + (f" ({why})" if why else "")
+                               ) from None
+    report.warnings = plausibility(result, report)
     return result, report

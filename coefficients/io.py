@@ -22,15 +22,22 @@ Numbers are written with ``repr`` so that a round trip reproduces every float bi
 
 from __future__ import annotations
 
-import json
-import math
 import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from coefficients.schema import SECTIONS, UNITS, CoefficientError, CoefficientSet, Uncertainty
+from coefficients.schema import (  # the writer lives with the schema; re-exported here
+    SECTIONS,
+    UNITS,
+    CoefficientError,
+    CoefficientSet,
+    Uncertainty,
+    dump_toml,
+    format_toml_value,
+    to_toml_text,
+)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -44,13 +51,19 @@ _TOP_LEVEL_OPTIONAL = ("notes", "uncertainty")
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Parse a TOML file, turning syntax errors into a :class:`CoefficientError` naming the file."""
     path = Path(path)
+    if path.is_dir():
+        raise CoefficientError(f"{path}: is a directory, expected a TOML file")
     try:
         with path.open("rb") as handle:
             return tomllib.load(handle)
     except FileNotFoundError:
         raise CoefficientError(f"{path}: no such file") from None
+    except UnicodeDecodeError as exc:
+        raise CoefficientError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
         raise CoefficientError(f"{path}: malformed TOML: {exc}") from None
+    except OSError as exc:
+        raise CoefficientError(f"{path}: cannot read: {exc.strerror or exc}") from None
 
 
 def check_keys(entry: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...], where: str,
@@ -117,47 +130,5 @@ def load_file(path: str | os.PathLike[str]) -> CoefficientSet:
     return from_mapping(read_toml(path), origin=str(path))
 
 
-def _fmt(value: Any) -> str:
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            raise CoefficientError(f"cannot write non-finite value {value!r} to TOML")
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)  # JSON string escapes are valid TOML basic strings
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_fmt(v) for v in value) + "]"
-    raise TypeError(f"cannot format {value!r} as TOML")
-
-
-def _key(name: str) -> str:
-    return name if name.replace("_", "").isalnum() else json.dumps(name)
-
-
-def to_toml_text(coeffs: CoefficientSet) -> str:
-    """The TOML text of a set (see the module docstring for the schema)."""
-    lines = [
-        "# Coefficient set for the 4-DOF model of Hong et al. (2022), Eq. 3. SI units; SNAME names.",
-        f"name = {_fmt(coeffs.name)}",
-        f"source = {_fmt(coeffs.source)}",
-    ]
-    for section, spec in SECTIONS.items():
-        lines += ["", f"[{section}]"]
-        lines += [f"{n} = {_fmt(getattr(coeffs, n))}  # {u}" for n, u, _ in spec]
-    if coeffs.notes:
-        lines += ["", "[notes]"]
-        lines += [f"{_key(k)} = {_fmt(v)}" for k, v in coeffs.notes.items()]
-    if coeffs.uncertainty is not None:
-        unc = coeffs.uncertainty
-        lines += ["", "[uncertainty]", "# standard errors: " + ", ".join(f"{k} = {v:.4g}" for k, v in unc.std.items())]
-        lines.append(f"names = {_fmt(list(unc.names))}")
-        lines.append("covariance = [")
-        lines += [f"  {_fmt(list(row))}," for row in unc.covariance]
-        lines.append("]")
-    return "\n".join(lines) + "\n"
-
-
-def dump_toml(coeffs: CoefficientSet, path: str | os.PathLike[str]) -> None:
-    """Write ``coeffs`` to ``path`` (parent folders are created)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(to_toml_text(coeffs), encoding="utf-8")
+__all__ = ["check_keys", "dump_toml", "format_toml_value", "from_mapping", "load_file", "read_toml",
+           "to_toml_text"]

@@ -17,9 +17,12 @@ Sign conventions (those of Eq. 3, Fossen's):
 
 from __future__ import annotations
 
+import json
 import math
+import os
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
@@ -327,8 +330,6 @@ class CoefficientSet:
 
     def to_toml(self, path: str | Any) -> None:
         """Write the set as a TOML file that :func:`coefficients.load` reads back identically."""
-        from coefficients.io import dump_toml
-
         dump_toml(self, path)
 
 
@@ -363,3 +364,50 @@ class CoefficientBatch:
         """All sets, in order."""
         return tuple(self._sets)
 
+
+# -- TOML text (the reader is coefficients.io; schema documented there) ------------------------------------
+def format_toml_value(value: Any) -> str:
+    """A float, string or list as TOML text (floats with ``repr``, so they read back bit for bit)."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise CoefficientError(f"cannot write non-finite value {value!r} to TOML")
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)  # JSON string escapes are valid TOML basic strings
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(format_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot format {value!r} as TOML")
+
+
+def _key(name: str) -> str:
+    return name if name.replace("_", "").isalnum() else json.dumps(name)
+
+
+def to_toml_text(coeffs: CoefficientSet) -> str:
+    """The TOML text of a set (see the module docstring for the schema)."""
+    lines = [
+        "# Coefficient set for the 4-DOF model of Hong et al. (2022), Eq. 3. SI units; SNAME names.",
+        f"name = {format_toml_value(coeffs.name)}",
+        f"source = {format_toml_value(coeffs.source)}",
+    ]
+    for section, spec in SECTIONS.items():
+        lines += ["", f"[{section}]"]
+        lines += [f"{n} = {format_toml_value(getattr(coeffs, n))}  # {u}" for n, u, _ in spec]
+    if coeffs.notes:
+        lines += ["", "[notes]"]
+        lines += [f"{_key(k)} = {format_toml_value(v)}" for k, v in coeffs.notes.items()]
+    if coeffs.uncertainty is not None:
+        unc = coeffs.uncertainty
+        lines += ["", "[uncertainty]", "# standard errors: " + ", ".join(f"{k} = {v:.4g}" for k, v in unc.std.items())]
+        lines.append(f"names = {format_toml_value(list(unc.names))}")
+        lines.append("covariance = [")
+        lines += [f"  {format_toml_value(list(row))}," for row in unc.covariance]
+        lines.append("]")
+    return "\n".join(lines) + "\n"
+
+
+def dump_toml(coeffs: CoefficientSet, path: str | os.PathLike[str]) -> None:
+    """Write ``coeffs`` to ``path`` (parent folders are created)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(to_toml_text(coeffs), encoding="utf-8")

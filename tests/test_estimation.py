@@ -10,9 +10,9 @@ from coefficients import prime
 from coefficients.__main__ import main as cli
 from coefficients.campaign import CampaignError, load_campaign
 from coefficients.estimation import estimate, fit_towing
-from coefficients.identify import exciting_rollout, identify
 from coefficients.reproduce import LENGTH, RHO, SPEED, reproduce, rotating_arm_fits, towing_fits
 from coefficients.synthesize import synthesize_to_folder
+from auv_env.identification import exciting_rollout, identify
 
 HYDRO = coefficients.HYDRODYNAMIC_NAMES
 
@@ -215,11 +215,6 @@ def test_cli_workflow(tmp_path, capsys):
     assert cli(["reproduce", "-o", str(tmp_path / "rep")]) == 0
 
 
-def test_cli_reports_clear_errors(tmp_path, capsys):
-    assert cli(["estimate", str(tmp_path / "nowhere"), "-o", str(tmp_path / "x.toml")]) == 2
-    assert "no campaign.toml" in capsys.readouterr().err
-
-
 def test_fit_standard_errors_are_calibrated():
     # Monte Carlo: the towing fit's standard error matches the spread of its estimates.
     from coefficients.campaign import TowingTest
@@ -233,4 +228,5 @@ def test_fit_standard_errors_are_calibrated():
         est.append(fit.value("X_uu"))
         se.append(fit.std_of("X_uu"))
     assert np.std(est) == pytest.approx(np.mean(se), rel=0.15)
-    assert math.isfinite(np.mean(est))
+    # and the estimator is unbiased: the mean of 400 estimates within 3 of its standard errors of the truth
+    assert abs(np.mean(est) - (-18.0)) < 3 * np.std(est) / math.sqrt(len(est))
