@@ -14,21 +14,24 @@ ENV = "auv_env/Waypoint-v0"
 STEPS = ["--max-episode-steps", "15", "--episodes", "2", "--seed", "3"]
 
 
-@pytest.fixture(scope="module")
-def run_dir(tmp_path_factory):
+def make_run_folder(folder, env_id=ENV):
     """A run folder laid out as train.py writes it (untrained PPO, trained with +/-20 % randomisation)."""
     from stable_baselines3 import PPO
 
     import auv_env
 
-    folder = tmp_path_factory.mktemp("runs") / "ppo_run"
     folder.mkdir()
-    PPO("MlpPolicy", auv_env.make(ENV), n_steps=64, batch_size=64, seed=0, device="cpu").save(
+    PPO("MlpPolicy", auv_env.make(env_id), n_steps=64, batch_size=64, seed=0, device="cpu").save(
         folder / "model_final.zip")
-    config = {"algorithm": "ppo", "env_id": ENV, "seed": 0,
+    config = {"algorithm": "ppo", "env_id": env_id, "seed": 0,
               "hyperparameters": {"env_kwargs": {"perturbation": 0.2}}}
     (folder / "config.yaml").write_text(yaml.safe_dump(config))
     return folder
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    return make_run_folder(tmp_path_factory.mktemp("runs") / "ppo_run")
 
 
 def _csv_rows(path):

@@ -6,6 +6,8 @@ import argparse
 import os
 import sys
 
+import yaml
+
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from agents.evaluate import UsageError, parse_env_kwargs, set_env_path
@@ -26,6 +28,13 @@ def _positive_int(name: str) -> object:
             raise argparse.ArgumentTypeError(f"{name} must be >= {0 if name == '--seed' else 1}, got {value}")
         return value
     return parse
+
+
+def _values(text: str, key: str) -> list:
+    try:
+        return [yaml.safe_load(v) for v in text.split(",")]
+    except yaml.YAMLError:
+        raise UsageError(f"--sweep {key}={text}: values must be comma-separated YAML scalars") from None
 
 
 def _run(argv: list[str]) -> int:
@@ -59,10 +68,13 @@ def _run(argv: list[str]) -> int:
     group.add_argument("--seed", type=_positive_int("--seed"), default=0)
     group.add_argument("--max-episode-steps", type=_positive_int("--max-episode-steps"))
     group.add_argument("--env-kwarg", action="append", default=[], metavar="KEY=YAML")
+    group.add_argument("--sweep", action="append", default=[], metavar="STRESSOR=V1,V2,...",
+                       help="a one-stressor sweep (values in YAML), e.g. perturbation=0,0.2,0.4")
     args = parser.parse_args(argv)
     if args.study:
         given = [f"--{n.replace('_', '-')}" for n in ("controllers", "envs", "scenarios", "max_episode_steps")
-                 if getattr(args, n) is not None] + (["--env-kwarg"] if args.env_kwarg else [])
+                 if getattr(args, n) is not None] + (["--env-kwarg"] if args.env_kwarg else []) + (
+                     ["--sweep"] if args.sweep else [])
         given += [f"--{n}" for n in ("episodes", "seed") if f"--{n}" in " ".join(argv)]
         if given:
             raise UsageError(f"{', '.join(given)}: give a study file or these options, not both")
@@ -77,8 +89,10 @@ def _run(argv: list[str]) -> int:
             kwargs = set_env_path(kwargs, key, value)
         from agents.study.spec import study_from_args
 
+        sweeps = [(key, value if isinstance(value, list) else _values(str(value), key))
+                  for key, value in parse_env_kwargs(args.sweep, "--sweep")]
         study = study_from_args(args.controllers, args.envs, args.scenarios, args.episodes, args.seed,
-                                args.max_episode_steps, kwargs)
+                                args.max_episode_steps, kwargs, sweeps=sweeps)
     from agents.study.runner import describe_counts, run_study
 
     counts = run_study(study, args.out, backend=args.backend, workers=args.workers, ray_address=args.ray_address,

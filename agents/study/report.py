@@ -179,8 +179,7 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
     controllers = [c["name"] for c in spec["controllers"]]
     envs = [e["name"] for e in spec["envs"]]
     oracle = spec.get("oracle")
-    total = len(spec["controllers"]) * len(spec["envs"]) * spec["episodes"] * (
-        len(spec["scenarios"]) + sum(len(s["values"]) for s in spec["sweeps"]))
+    total = spec.get("episodes_total", "?")
     lines += [f"{len(rows)} of {total} episodes stored; {spec['episodes']} per cell, seeds {spec['seed']}.."
               f"{spec['seed'] + spec['episodes'] - 1} (identical for every controller). Intervals are 95 %: "
               "Wilson for success, percentile bootstrap (scipy.stats.bootstrap, stratified over tasks for "
@@ -398,7 +397,8 @@ def write_report(folder: str | Path, n_resamples: int = 2000) -> Path:
     folder = Path(folder)
     store = open_existing(folder)
     try:
-        spec = json.loads(store.study_info()["spec"])
+        info = store.study_info()
+        spec = dict(json.loads(info["spec"]), episodes_total=int(info.get("episodes_total", 0)))
         rows = store.rows()
     finally:
         store.close()

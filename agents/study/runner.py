@@ -81,8 +81,13 @@ def preflight(study: Study) -> None:
         except UsageError as exc:
             raise StudyError(f"{cell.label}: {exc}") from None
         ctrl = cell.controller
-        if ctrl.kind == "policy" and ctrl.name not in policies:
-            policies[ctrl.name] = load_user_policy(ctrl.path, env)
+        if ctrl.kind == "policy" and (ctrl.name, cell.env.name) not in policies:
+            policy = policies.get(ctrl.name) or load_user_policy(ctrl.path, env)
+            policies[ctrl.name] = policies[(ctrl.name, cell.env.name)] = policy
+            try:  # the observation layout must fit: fail now, not in a worker mid-study
+                policy.predict(env.reset(seed=0)[0], episode_start=np.array([True]), deterministic=True)
+            except ValueError as exc:
+                raise StudyError(f"{cell.label}: the policy cannot act on this env ({exc})") from None
         env.close()
 
 
@@ -110,13 +115,16 @@ def open_study_folder(study: Study, out: str | Path, resume: bool) -> Store:
         print(f"note: {out} holds no study yet; starting it", file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
     store = Store(out)
-    store.set_study(study.canonical(), study.hash, SCHEMA_VERSION)
+    store.set_study(study.canonical(), study.hash, SCHEMA_VERSION, total=len(study.tasks()))
     return store
 
 
 # -- backends -------------------------------------------------------------------------------------------------
 def _local_results(tasks: list[dict[str, Any]], workers: int) -> Iterator[dict[str, Any]]:
-    """Results as they finish on a spawned process pool, at most 2 x workers tasks in flight."""
+    """Results as they finish on a spawned process pool, at most 2 x workers tasks in flight (1: in-process)."""
+    if workers == 1:
+        yield from map(run_task, tasks)
+        return
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         pending = iter(tasks)
         running = set()

@@ -13,6 +13,7 @@ A study file is YAML (every key but ``controllers`` and ``envs`` optional)::
       - {name: nmpc, type: mpc, options: {horizon: 20, offset_free: true}}   # options -> MPCController
       - {name: nmpc-oracle, type: mpc, options: {oracle: true}}   # an oracle MPC: the report's normaliser
       - {name: ppo-rand, path: runs/ppo_rand}                      # type policy: a run folder or .zip
+      - {name: ppo-nom, path: runs/ppo_nom/best_model.zip, envs: [Waypoint-v0]}  # envs: where it runs
     envs:                             # each: an id or {id, name, kwargs, max_episode_steps}
       - auv_env/Waypoint-v0
       - {id: auv_env/StationKeeping-v0, kwargs: {disturbance: none}}
@@ -32,9 +33,10 @@ Keyword precedence inside a cell: ``env_kwargs`` < the env's ``kwargs`` < the sc
 < the swept value. A dotted stressor (``current.speed``, ``mismatch.k``) sets an entry inside a mapping keyword
 (a kind name such as ``current: constant`` becomes ``{kind: constant, speed: ...}``).
 
-A cell is (controller, env, scenario, stressor, value); its episodes are ``0..episodes-1`` on seeds
-``seed + i``, identical for every controller. The canonical form (defaults filled in, paths absolute) and its
-hash identify the study in its store.
+A controller runs on every env unless it names its ``envs`` (env names); a trained policy defaults to the envs
+with its run's env id (its observation layout). A cell is (controller, env, scenario, stressor, value); its
+episodes are ``0..episodes-1`` on seeds ``seed + i``, identical for every controller. The canonical form
+(defaults filled in, paths absolute) and its hash identify the study in its store.
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.evaluate import UsageError, check_policy_path, set_env_path
+from agents.evaluate import UsageError, check_policy_path, policy_environment, set_env_path
 
 SCHEMA_VERSION = 1
 TOP_KEYS = ("name", "description", "episodes", "seed", "max_episode_steps", "env_kwargs", "deadline", "controllers",
@@ -74,6 +76,7 @@ class ControllerSpec:
     kind: str
     options: dict[str, Any] = field(default_factory=dict)
     path: str | None = None
+    envs: tuple[str, ...] | None = None  # the env names it runs on; None = all
 
     @property
     def factory(self) -> str:
@@ -170,15 +173,16 @@ class Study:
         scenarios = {s.name: s for s in self.scenarios}
         out = []
         for env in self.envs:
+            controllers = [c for c in self.controllers if c.envs is None or env.name in c.envs]
             for scenario in self.scenarios:
-                for ctrl in self.controllers:
+                for ctrl in controllers:
                     out.append(Cell(ctrl, env, scenario.name, "", "", _merge(env.kwargs, scenario.kwargs)))
             for sweep in self.sweeps:
                 base = _merge(env.kwargs, scenarios.get(sweep.scenario, level_scenario(sweep.scenario)).kwargs,
                               sweep.base)
                 for value in sweep.values:
                     kwargs = set_env_path(base, sweep.stressor, value)
-                    for ctrl in self.controllers:
+                    for ctrl in controllers:
                         out.append(Cell(ctrl, env, sweep.scenario, sweep.stressor, canonical_json(value), kwargs))
         return out
 
@@ -293,7 +297,7 @@ def _controller_options(kind: str, options: dict[str, Any], where: str) -> None:
 def _controller(entry: Any, where: str, base: Path) -> ControllerSpec:
     if isinstance(entry, str):
         entry = {"type": entry} if entry in ("mpc", "pid") else {"path": entry}
-    entry = _mapping(entry, where, ("name", "type", "path", "options"))
+    entry = _mapping(entry, where, ("name", "type", "path", "options", "envs"))
     kind = entry.get("type", "policy" if "path" in entry else None)
     if kind not in ("mpc", "pid", "policy"):
         raise StudyError(f"{_where(where, 'type')}: expected mpc, pid or policy (with path), got {kind!r}")
@@ -320,7 +324,32 @@ def _controller(entry: Any, where: str, base: Path) -> ControllerSpec:
         _controller_options(kind, options, _where(where, "options"))
     default_name = kind if kind != "policy" else Path(path).stem if path.endswith(".zip") else Path(path).name
     name = _name(entry.get("name", default_name), _where(where, "name"))
-    return ControllerSpec(name=name, kind=kind, options=options, path=path)
+    envs = entry.get("envs")
+    if envs is not None:
+        if not isinstance(envs, list) or not envs or not all(isinstance(e, str) for e in envs):
+            raise StudyError(f"{_where(where, 'envs')}: expected a non-empty list of env names, got {envs!r}")
+        envs = tuple(envs)
+    return ControllerSpec(name=name, kind=kind, options=options, path=path, envs=envs)
+
+
+def _controller_envs(ctrl: ControllerSpec, where: str, envs: tuple[EnvSpec, ...]) -> ControllerSpec:
+    """Check a controller's ``envs`` against the study's; a policy defaults to its run's env id."""
+    names = [e.name for e in envs]
+    if ctrl.envs is not None:
+        for i, name in enumerate(ctrl.envs):
+            if name not in names:
+                raise StudyError(f"{where}.envs[{i}]: {name!r} is not an env of this study ({names})")
+        return ctrl
+    if ctrl.kind != "policy":
+        return ctrl
+    trained = policy_environment(ctrl.path)
+    if trained is None:
+        return ctrl
+    matching = tuple(e.name for e in envs if e.id == trained[0])
+    if not matching:
+        raise StudyError(f"{where}: the policy was trained on {trained[0]}, which the study's envs do not include; "
+                         "add it or name the controller's envs")
+    return dataclasses.replace(ctrl, envs=matching)
 
 
 def _env(entry: Any, where: str, default_steps: int | None, common: dict[str, Any]) -> EnvSpec:
@@ -422,6 +451,7 @@ def _study(data: Any, base: Path) -> Study:
     _unique([c.name for c in controllers], "controllers")
     envs = tuple(_env(e, f"envs[{i}]", steps, common) for i, e in enumerate(data["envs"]))
     _unique([e.name for e in envs], "envs")
+    controllers = tuple(_controller_envs(c, f"controllers[{i}]", envs) for i, c in enumerate(controllers))
     raw_sweeps = data.get("sweeps") or []
     if not isinstance(raw_sweeps, list):
         raise StudyError(f"sweeps: expected a list, got {raw_sweeps!r}")
@@ -474,12 +504,18 @@ def load_study(path: str | Path) -> Study:
 
 def study_from_args(controllers: str, envs: str, scenarios: str | None, episodes: int, seed: int,
                     max_episode_steps: int | None = None, env_kwargs: dict[str, Any] | None = None,
-                    deadline: float | None = None) -> Study:
-    """The file-less form (``--controllers mpc,pid,RUN_DIR --envs ID,ID --scenarios nominal,hard``)."""
+                    deadline: float | None = None, sweeps: list[tuple[str, list[Any]]] | None = None) -> Study:
+    """The file-less form (``--controllers mpc,pid,RUN_DIR --envs ID,ID --scenarios nominal,hard``).
+
+    ``sweeps``: (stressor, values) pairs (``--sweep perturbation=0,0.2,0.4``); without ``scenarios`` a study with
+    sweeps has only the sweep cells.
+    """
     data: dict[str, Any] = {"name": "cli", "episodes": episodes, "seed": seed,
                             "controllers": [c for c in controllers.split(",") if c],
                             "envs": [e for e in envs.split(",") if e],
-                            "scenarios": [s for s in (scenarios or "nominal").split(",") if s]}
+                            "sweeps": [{"stressor": k, "values": v} for k, v in sweeps or []]}
+    if scenarios is not None or not sweeps:
+        data["scenarios"] = [s for s in (scenarios or "nominal").split(",") if s]
     if max_episode_steps is not None:
         data["max_episode_steps"] = max_episode_steps
     if env_kwargs:

@@ -2,7 +2,7 @@
 
 Tables:
     ``study(key TEXT PRIMARY KEY, value TEXT)``: ``spec`` (the study's canonical JSON), ``hash``, ``name``,
-        ``created`` (UTC ISO time), ``schema_version``.
+        ``created`` (UTC ISO time), ``schema_version``, ``episodes_total``.
     ``episodes``: one row per finished episode, committed as it arrives: ``controller, env, env_id, scenario,
         stressor, value`` (canonical JSON of the swept value, ``""`` without a sweep), ``value_num`` (the value as a
         number where it is one), ``episode, seed, success, return, steps, wall_time, dt, solve_times`` (JSON list of
@@ -66,13 +66,13 @@ class Store:
         """The ``study`` table as a dict (empty for a new store)."""
         return dict(self.conn.execute("SELECT key, value FROM study"))
 
-    def set_study(self, spec: dict[str, Any], digest: str, version: int) -> None:
-        """Record the study this store belongs to (once)."""
+    def set_study(self, spec: dict[str, Any], digest: str, version: int, total: int) -> None:
+        """Record the study this store belongs to (once); ``total`` = its number of episodes."""
         now = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
         with self.conn:
             self.conn.executemany("INSERT INTO study (key, value) VALUES (?, ?)", [
                 ("spec", json.dumps(spec, sort_keys=True)), ("hash", digest), ("name", spec.get("name", "")),
-                ("created", now), ("schema_version", str(version))])
+                ("created", now), ("schema_version", str(version)), ("episodes_total", str(total))])
 
     # -- episodes -----------------------------------------------------------------------------------------
     def done_keys(self) -> set[tuple]:

@@ -1,0 +1,269 @@
+"""The study runner (local pool, Ray, kill -9 + resume), its store and the report's statistics."""
+
+import json
+import math
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from scipy import stats
+
+import auv_env
+from agents.evaluate import make_controller, run_episodes
+from agents.study.__main__ import main
+from agents.study.report import build_report, write_report
+from agents.study.runner import run_study
+from agents.study.spec import StudyError, load_study, study_from_dict
+from agents.study.store import Store
+from tests.test_evaluate_cli import make_run_folder
+
+TIMING = {"id", "wall_time", "worker", "finished", "solve_time_mean", "solve_time_median", "solve_time_p90",
+          "solve_time_max", "solve_times"}
+
+SMALL = {  # 2 controllers x 1 task x 2 levels x 4 episodes
+    "name": "small", "episodes": 4, "seed": 5, "max_episode_steps": 40,
+    "controllers": ["pid", {"name": "pid-slow", "type": "pid", "options": {"cruise_speed": 0.5}}],
+    "envs": ["auv_env/Waypoint-v0"],
+    "scenarios": ["nominal", {"name": "mismatch", "kwargs": {"perturbation": 0.3}}],
+    "sweeps": [{"stressor": "disturbance.std", "values": [1.0, 6.0], "base": {"disturbance": "ou"}}],
+    "compare": [["pid-slow", "pid"]],
+}
+
+
+def _comparable(rows):
+    return sorted(tuple(sorted((k, v) for k, v in r.items() if k not in TIMING
+                               and not (isinstance(v, float) and math.isnan(v)))) for r in rows)
+
+
+def _rows(folder):
+    store = Store(folder)
+    try:
+        return store.rows()
+    finally:
+        store.close()
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study") / "small"
+    counts = run_study(study_from_dict(SMALL), out, workers=2, progress=False, log=lambda _: None)
+    assert counts == {"total": 32, "stored_before": 0, "ran": 32}
+    return out
+
+
+def test_rows_are_run_episodes_on_the_same_seeds(small_run):
+    rows = [r for r in _rows(small_run) if r["controller"] == "pid-slow" and r["scenario"] == "mismatch"]
+    env = auv_env.make("auv_env/Waypoint-v0", max_episode_steps=40, perturbation=0.3)
+    direct = run_episodes(make_controller("pid", env, cruise_speed=0.5), env, 4, 5)["rows"]
+    assert [r["seed"] for r in rows] == [5, 6, 7, 8]
+    for stored, ref in zip(rows, direct):
+        for k, v in ref.items():
+            if k != "wall_time":
+                assert stored[k] == pytest.approx(v, nan_ok=True, rel=0, abs=0), k
+    keys = [(r["controller"], r["env"], r["scenario"], r["stressor"], r["value"], r["episode"])
+            for r in _rows(small_run)]
+    assert len(keys) == len(set(keys)) == 32
+
+
+@pytest.mark.slow  # ~15 s: starts a local Ray
+def test_local_pool_equals_ray(small_run, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        run_study(study_from_dict(SMALL), tmp_path / "ray", backend="ray", workers=2, progress=False,
+                  log=lambda _: None)
+    finally:
+        ray.shutdown()
+    assert _comparable(_rows(tmp_path / "ray")) == _comparable(_rows(small_run))
+
+
+@pytest.mark.slow  # ~20 s: three runs of the study, one killed
+def test_sigkill_then_resume_loses_and_repeats_nothing(small_run, tmp_path):
+    spec = dict(SMALL, max_episode_steps=300)  # longer episodes so the kill lands mid-study
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "agents.study", str(path), "--out", str(out), "--workers", "1", "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    db, count, deadline = out / "results.sqlite", 0, time.time() + 120
+    try:
+        while time.time() < deadline and proc.poll() is None:
+            if db.exists():
+                try:
+                    with sqlite3.connect(db) as conn:
+                        count = conn.execute("SELECT COUNT(*) FROM episodes").fetchone()[0]
+                except sqlite3.OperationalError:
+                    count = 0
+                if count >= 3:
+                    break
+            time.sleep(0.01)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    stored = len(_rows(out))
+    assert 3 <= stored < 32, "the kill should land mid-study"
+    counts = run_study(load_study(path), out, resume=True, workers=2, progress=False, log=lambda _: None)
+    assert counts["stored_before"] == stored and counts["ran"] == 32 - stored
+    full = tmp_path / "full"
+    run_study(load_study(path), full, workers=2, progress=False, log=lambda _: None)
+    assert _comparable(_rows(out)) == _comparable(_rows(full))
+    again = run_study(load_study(path), out, resume=True, progress=False, log=lambda _: None)
+    assert again["ran"] == 0 and len(_rows(out)) == 32
+
+
+def test_folder_refuses_another_study_and_a_rerun_without_resume(small_run, capsys):
+    assert main([str(small_run / "nope.yaml"), "--out", str(small_run)]) == 2
+    other = study_from_dict(dict(SMALL, episodes=5))
+    with pytest.raises(ValueError, match="holds another study"):
+        run_study(other, small_run, resume=True, progress=False)
+    with pytest.raises(ValueError, match="add --resume"):
+        run_study(study_from_dict(SMALL), small_run, progress=False)
+    with pytest.raises(ValueError, match="not a study folder"):
+        run_study(study_from_dict(SMALL), small_run / "..", progress=False)
+    assert len(_rows(small_run)) == 32
+
+
+@pytest.mark.parametrize("args", [
+    ["--controllers", "pid,no/such/run", "--envs", "auv_env/Waypoint-v0"],
+    ["--controllers", "pid", "--envs", "auv_env/Nope-v0"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--scenarios", "no-such-level"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--env-kwarg", "bogus=1"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--episodes", "0"],
+])
+def test_unknown_controller_or_env_fails_before_any_episode(args, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main([*args, "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ")
+    assert not out.exists()
+
+
+BAD = [
+    ({"envs": ["auv_env/Waypoint-v0"]}, "controllers: missing"),
+    ({"controllers": "pid", "envs": ["auv_env/Waypoint-v0"]}, "controllers: expected a non-empty list"),
+    ({"controllers": [{"type": "lqr"}], "envs": ["auv_env/Waypoint-v0"]}, "controllers[0].type"),
+    ({"controllers": [{"type": "pid", "options": {"gain": 1}}], "envs": ["auv_env/Waypoint-v0"]},
+     "controllers[0].options.gain"),
+    ({"controllers": [{"type": "mpc", "options": {"horizon": 0}}], "envs": ["auv_env/Waypoint-v0"]},
+     "controllers[0].options"),
+    ({"controllers": ["pid", "pid"], "envs": ["auv_env/Waypoint-v0"]}, "controllers[1]"),
+    ({"controllers": ["pid", "./no_such_run"], "envs": ["auv_env/Waypoint-v0"]}, "controllers[1].path"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Nope-v0"]}, "envs[0].id"),
+    ({"controllers": ["pid"], "envs": [{"id": "auv_env/Waypoint-v0", "kwarg": {}}]}, "envs[0].kwarg"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episodes": 0}, "episodes"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "seed": -1}, "seed"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episode": 3}, "episode: unknown key"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "scenarios": ["impossible"]}, "scenarios[0]"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "scenarios": [{"name": "x"}]},
+     "scenarios[0].kwargs"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "current..speed",
+                                                                           "values": [1]}]}, "sweeps[0].stressor"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "perturbation",
+                                                                           "values": []}]}, "sweeps[0].values"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "perturbation",
+                                                                           "values": {"start": 0, "num": 3}}]},
+     "sweeps[0].values.stop"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "compare": [["pid", "ppo"]]}, "compare[0]"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "deadline": -1}, "deadline"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "oracle": "nmpc"}, "oracle"),
+    ([1, 2], "study: expected a mapping"),
+]
+
+
+@pytest.mark.parametrize(("data", "key"), BAD, ids=[k for _, k in BAD])
+def test_malformed_study_fails_naming_the_key(data, key, tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(StudyError) as info:
+        load_study(path)
+    assert str(info.value).startswith(f"{path}: ") and key in str(info.value)
+
+
+@pytest.mark.parametrize("content", [b"controllers: [pid\n", b"name: \xff\xfe\n"])
+def test_unreadable_study_file_is_one_line(content, tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(content)
+    assert main([str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: {path}")
+
+
+def test_sweep_cells_and_seeds():
+    study = study_from_dict({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episodes": 2, "seed": 7,
+                             "sweeps": [{"stressor": "current.speed", "values": {"start": 0, "stop": 0.8, "num": 3},
+                                         "base": {"current": "constant"}}]})
+    cells = study.cells()
+    assert [c.env_kwargs["current"] for c in cells] == [{"kind": "constant", "speed": v} for v in (0.0, 0.4, 0.8)]
+    assert [t["seed"] for t in study.tasks()] == [7, 8] * 3
+    assert len(study.hash) == 16 and study.hash != study_from_dict({**SMALL, "seed": 6}).hash
+
+
+def _wilson(k, n):
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return ci.low, ci.high
+
+
+def test_report_intervals_equal_direct_scipy(small_run):
+    rows = _rows(small_run)
+    spec = json.loads(Store(small_run).study_info()["spec"])
+    _, results = build_report(rows, spec, n_resamples=500)
+    for (env, scenario, ctrl), cell in results["cells"].items():
+        mine = [r for r in rows if (r["env"], r["scenario"], r["controller"], r["stressor"]) ==
+                (env, scenario, ctrl, "")]
+        k = sum(r["success"] for r in mine)
+        assert cell["n"] == len(mine) == 4
+        assert cell["success_ci"] == pytest.approx(_wilson(int(k), 4))
+        x = np.array([r["rms_distance"] for r in mine])
+        ref = stats.bootstrap((x,), lambda a, axis: stats.trim_mean(a, 0.25, axis=axis), n_resamples=500,
+                              confidence_level=0.95, method="percentile", rng=np.random.default_rng(0))
+        assert cell["rms_distance"] == pytest.approx((stats.trim_mean(x, 0.25), ref.confidence_interval.low,
+                                                      ref.confidence_interval.high))
+        assert cell["rms_distance_cvar"] == pytest.approx(x.max())  # worst 10 % of 4 episodes = the worst one
+    for (a, b, scenario), (point, low, high) in results["improvement"].items():
+        xa = np.array([r["rms_distance"] for r in rows if (r["controller"], r["scenario"], r["stressor"]) ==
+                       (a, scenario, "")])
+        xb = np.array([r["rms_distance"] for r in rows if (r["controller"], r["scenario"], r["stressor"]) ==
+                       (b, scenario, "")])
+        direct = np.mean((xa[:, None] < xb[None, :]) + 0.5 * (xa[:, None] == xb[None, :]))
+        assert point == pytest.approx(direct)
+        assert low <= point <= high
+    for (sweep, env, ctrl), entry in results["sweeps"].items():
+        succ = [s["success"] for _, s in entry["curve"]]
+        values = [json.loads(v) for v, _ in entry["curve"]]
+        broken = [v for v, s in zip(values, succ) if s < 0.9]
+        assert entry["break_point"] == (json.dumps(broken[0]) if broken else None)
+
+
+def test_report_files(small_run):
+    path = write_report(small_run, n_resamples=200)
+    text = path.read_text()
+    assert "## Waypoint-v0" in text and "Probability of improvement" in text and "Sweep" in text
+    assert (small_run / "figures" / "summary_Waypoint-v0.png").stat().st_size > 0
+    assert len((small_run / "episodes.csv").read_text().splitlines()) == 33
+
+
+@pytest.mark.slow  # ~15 s on a busy machine: imports SB3/torch and loads a policy
+def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
+    run = make_run_folder(tmp_path / "ppo_wp")
+    out = tmp_path / "cli"
+    args = ["--controllers", f"pid,{run}", "--envs", "auv_env/Waypoint-v0,auv_env/StationKeeping-v0",
+            "--sweep", "perturbation=0,0.3", "--episodes", "2", "--max-episode-steps", "10", "--no-progress"]
+    assert main([*args, "--out", str(out), "--workers", "1"]) == 0
+    rows = _rows(out)
+    assert {(r["controller"], r["env"]) for r in rows} == {("pid", "Waypoint-v0"), ("pid", "StationKeeping-v0"),
+                                                           ("ppo_wp", "Waypoint-v0")}
+    assert sorted({r["value"] for r in rows}) == ["0", "0.3"] and len(rows) == 3 * 2 * 2
+    capsys.readouterr()
+    assert main([*args, "--out", str(out), "--resume"]) == 0
+    assert "nothing to do" in capsys.readouterr().out and len(_rows(out)) == 12
+    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v0"]}],  # 14 observations, not 15
+           "envs": ["auv_env/Waypoint-v0", "auv_env/DepthHeading-v0"], "max_episode_steps": 5}
+    with pytest.raises(StudyError, match="cannot act on this env"):
+        run_study(study_from_dict(bad), tmp_path / "bad", progress=False)
+    assert not (tmp_path / "bad").exists()
