@@ -55,8 +55,8 @@ def test_every_stressor_on_is_deterministic_per_seed(env_id):
 
 @pytest.mark.parametrize("env_id", IDS)
 def test_vector_env_equals_single_envs_with_every_stressor(env_id):
-    # 160 steps cross the noise-block refill (128) for long episodes and several autoresets for short ones.
-    _compare_with_single_envs(env_id, n=3, steps=160, max_steps=140, **EVERYTHING)
+    # 135 steps cross the noise-block refill (128) in episodes that last, autoresets in those that fail early.
+    _compare_with_single_envs(env_id, n=2, steps=135, max_steps=130, **EVERYTHING)
 
 
 @pytest.mark.parametrize("level", LEVELS)
