@@ -53,7 +53,7 @@ def _rows(folder):
 def small_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("study") / "small"
     counts = run_study(study_from_dict(SMALL), out, workers=2, progress=False, log=lambda _: None)
-    assert counts == {"total": 32, "stored_before": 0, "ran": 32}
+    assert {k: counts[k] for k in ("total", "stored_before", "ran")} == {"total": 32, "stored_before": 0, "ran": 32}
     return out
 
 
@@ -240,6 +240,22 @@ def test_report_intervals_equal_direct_scipy(small_run):
         assert entry["break_point"] == (json.dumps(broken[0]) if broken else None)
 
 
+def test_oracle_normalised_scores_equal_direct_scipy(small_run):
+    rows = [r for r in _rows(small_run) if r["stressor"] == ""]
+    spec = dict(json.loads(Store(small_run).study_info()["spec"]), oracle="pid")  # pid plays the oracle here
+    text, results = build_report(rows, spec, n_resamples=300)
+    for (scenario, ctrl), (point, low, high) in results["normalised"].items():
+        x = np.array([r["rms_distance"] for r in rows if (r["scenario"], r["controller"]) == (scenario, ctrl)])
+        ref = np.array([r["rms_distance"] for r in rows if (r["scenario"], r["controller"]) == (scenario, "pid")])
+        x = x / stats.trim_mean(ref, 0.25)
+        boot = stats.bootstrap((x,), lambda a, axis: stats.trim_mean(a, 0.25, axis=axis), n_resamples=300,
+                               confidence_level=0.95, method="percentile", rng=np.random.default_rng(0))
+        assert (point, low, high) == pytest.approx((stats.trim_mean(x, 0.25), boot.confidence_interval.low,
+                                                    boot.confidence_interval.high))
+    assert results["normalised"][("nominal", "pid")][0] == pytest.approx(1.0)
+    assert "normalised to the oracle `pid`" in text
+
+
 def test_report_files(small_run):
     path = write_report(small_run, n_resamples=200)
     text = path.read_text()
@@ -267,3 +283,11 @@ def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     with pytest.raises(StudyError, match="cannot act on this env"):
         run_study(study_from_dict(bad), tmp_path / "bad", progress=False)
     assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("name", ["quick.yaml", "scaling.yaml"])
+def test_shipped_study_files_are_valid(name):
+    from pathlib import Path
+
+    study = load_study(Path(__file__).resolve().parents[1] / "studies" / name)
+    assert study.tasks()

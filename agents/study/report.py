@@ -84,6 +84,11 @@ def iqm_with_ci(values: Any, n_resamples: int) -> tuple[float, float, float]:
     return (float(iqm(x)), low, high)
 
 
+def _pooled_iqm(*samples: np.ndarray, axis: int = -1) -> Any:
+    """IQM of several samples pooled (the statistic of a stratified bootstrap over tasks)."""
+    return iqm(np.concatenate(samples, axis=axis), axis=axis)
+
+
 def cvar_worst(values: Any, fraction: float = CVAR_FRACTION) -> float:
     """Mean of the worst (largest) ``ceil(fraction * n)`` values."""
     x = np.sort(_finite(values))
@@ -184,7 +189,7 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
               f"{spec['seed'] + spec['episodes'] - 1} (identical for every controller). Intervals are 95 %: "
               "Wilson for success, percentile bootstrap (scipy.stats.bootstrap, stratified over tasks for "
               "aggregates) for IQM and probability of improvement. CVaR = mean of the worst 10 % of episodes.", ""]
-    results: dict[str, Any] = {"cells": {}, "sweeps": {}, "improvement": {}, "solve_times": {}}
+    results: dict[str, Any] = {"cells": {}, "sweeps": {}, "improvement": {}, "solve_times": {}, "normalised": {}}
     base = [r for r in rows if r["stressor"] == ""]
     by_cell = _group(base, "env", "scenario", "controller")
     metrics_of = {env: task_metrics(env_rows) for (env,), env_rows in _group(rows, "env").items()}
@@ -255,6 +260,33 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
             fig.savefig(figures / name, dpi=100)
             plt.close(fig)
             lines += [f"![{env}](figures/{name})", ""]
+
+    # across tasks, normalised to the oracle
+    if oracle:
+        lines += [f"## Across tasks, normalised to the oracle `{oracle}`", "",
+                  "Each episode's error metric divided by the oracle's IQM on the same task and level (1 = the "
+                  "oracle); IQM over all tasks' episodes with a stratified (per task) bootstrap 95 % CI.", "",
+                  "| level | controller | tasks | normalised error IQM [95 % CI] |", "| --- | --- | --- | --- |"]
+        for scenario in [s["name"] for s in spec["scenarios"]]:
+            for ctrl in controllers:
+                samples, tasks = [], []
+                for env in envs:
+                    cell, ref = by_cell.get((env, scenario, ctrl)), by_cell.get((env, scenario, oracle))
+                    if not cell or not ref:
+                        continue
+                    m = metrics_of[env][0]
+                    scale = iqm(_finite([r[m] for r in ref]))
+                    x = _finite([r[m] for r in cell]) / scale
+                    if x.size and np.isfinite(scale) and scale > 0:
+                        samples.append(x)
+                        tasks.append(env)
+                if not samples:
+                    continue
+                point = float(iqm(np.concatenate(samples)))
+                low, high = bootstrap_ci(samples, _pooled_iqm, n_resamples)
+                results["normalised"][(scenario, ctrl)] = (point, low, high)
+                lines.append(f"| {scenario} | {ctrl} | {', '.join(tasks)} | {_ci(point, low, high)} |")
+        lines.append("")
 
     # sweeps
     for sweep in spec["sweeps"]:

@@ -14,6 +14,7 @@ import math
 import os
 import socket
 import sys
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from multiprocessing import get_context
@@ -192,7 +193,11 @@ def _cell_summary(label: str, rows: list[dict[str, Any]]) -> str:
 def run_study(study: Study, out: str | Path, backend: str = "local", workers: int | None = None,
               ray_address: str | None = None, resume: bool = False, progress: bool = True,
               log: Callable[[str], None] | None = None) -> dict[str, int]:
-    """Run every episode of ``study`` not yet stored in ``out``; returns counts (total, stored_before, ran)."""
+    """Run every episode of ``study`` not yet stored in ``out``.
+
+    Returns counts: ``total``, ``stored_before``, ``ran`` and ``seconds`` (wall time of the episodes' part,
+    from starting the workers to the last row stored).
+    """
     if backend not in ("local", "ray"):
         raise UsageError(f"--backend must be local or ray, got {backend!r}")
     workers = workers or os.cpu_count() or 1
@@ -207,7 +212,7 @@ def run_study(study: Study, out: str | Path, backend: str = "local", workers: in
     tasks = study.tasks()
     done = store.done_keys()
     todo = [t for t in tasks if tuple(t["key"]) not in done]
-    counts = {"total": len(tasks), "stored_before": len(tasks) - len(todo), "ran": 0}
+    counts: dict[str, Any] = {"total": len(tasks), "stored_before": len(tasks) - len(todo), "ran": 0, "seconds": 0.0}
     from tqdm import tqdm
 
     write = log or tqdm.write
@@ -216,6 +221,7 @@ def run_study(study: Study, out: str | Path, backend: str = "local", workers: in
         store.close()
         return counts
     remaining = collections.Counter(tuple(t["key"][:5]) for t in todo)
+    start = time.perf_counter()
     results = _ray_results(todo, workers, ray_address) if backend == "ray" else _local_results(todo, workers)
     bar = tqdm(total=len(tasks), initial=counts["stored_before"], unit="ep", disable=not progress,
                desc=study.name, dynamic_ncols=True, smoothing=0.05)
@@ -232,13 +238,15 @@ def run_study(study: Study, out: str | Path, backend: str = "local", workers: in
                 label = " | ".join(c for c in cell[:3]) + (f" {cell[3]}={cell[4]}" if cell[3] else "")
                 write(_cell_summary(label, stored))
     finally:
+        counts["seconds"] = time.perf_counter() - start
         bar.close()
         store.close()
     return counts
 
 
-def describe_counts(counts: dict[str, int]) -> str:
-    """One line for the end of a run."""
+def describe_counts(counts: dict[str, Any]) -> str:
+    """One line for the end of a run (with the episode rate, what the scaling measurement reads)."""
     share = counts["ran"] / counts["total"] if counts["total"] else math.nan
-    return (f"{counts['ran']} episodes run ({share:.0%} of {counts['total']}); "
-            f"{counts['stored_before']} were already stored")
+    rate = counts["ran"] / counts["seconds"] if counts.get("seconds") else math.nan
+    return (f"{counts['ran']} episodes run ({share:.0%} of {counts['total']}) in {counts.get('seconds', 0):.1f} s "
+            f"= {rate:.2f} episodes/s; {counts['stored_before']} were already stored")
