@@ -92,6 +92,9 @@ def main(argv: list[str] | None = None) -> int:
     except TrainingInterrupted as exc:
         print(f"{exc}\nresume with: python train.py --resume {exc.folder}", file=sys.stderr)
         return 128 + exc.signum
+    except KeyboardInterrupt:  # a second Ctrl-C, or one outside training (the run is saved where it could be)
+        print("error: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 
