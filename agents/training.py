@@ -745,7 +745,7 @@ def _probe_env(env_id: str, kwargs: dict[str, Any], where: str) -> Any:
     try:
         return auv_env.make(env_id, **kwargs)
     except (gym.error.Error, ValueError, TypeError, KeyError, LookupError, OSError, AssertionError) as exc:
-        raise ConfigError(f"{where}: env {env_id} rejects {kwargs}: {' '.join(str(exc).split())}") from None
+        raise ConfigError(f"{where}env {env_id} rejects {kwargs}: {' '.join(str(exc).split())}") from None
 
 
 def _resume_conflicts(folder: Path, saved: dict[str, Any], *, algo: Any, env_id: Any, config_file: Any,
@@ -829,7 +829,7 @@ def plan_run(algo: str | None = None, env_id: str | None = None, *, config_file:
     plan.stage_kwargs = [stage_env_kwargs(plan.config["env_kwargs"], stage) for stage, _ in
                          curriculum_stages(plan.config)]
     for i, kwargs in enumerate(plan.stage_kwargs):
-        _probe_env(plan.env_id, kwargs, f"curriculum stage {i}" if plan.config.get("curriculum") else "--env")
+        _probe_env(plan.env_id, kwargs, f"curriculum stage {i}: " if plan.config.get("curriculum") else "")
     return plan
 
 

@@ -61,6 +61,7 @@ BAD = [
     (["--disturbance", "{kind: ou, std: -1}"], "std"),
     (["--coefficients", "no_such_set"], "no_such_set"),
     (["--resume", "no/such/run"], "no/such/run"),
+    (["--scenario", "bogus"], "scenario"),
 ]
 
 
