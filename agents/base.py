@@ -216,9 +216,8 @@ class Controller:
             from auv_env.sensing import NavigationFilter
 
             sim = self.simulation
-            substeps = getattr(sim, "prediction_substeps", sim.substeps)
-            for view in self.views:
-                view.filter = NavigationFilter(navigation, self.nominal, sim.dt, substeps, filter_settings)
+            for view in self.views:  # the filter integrates like the env (sub-steps from the stiffness)
+                view.filter = NavigationFilter(navigation, self.nominal, sim.dt, sim.substeps, filter_settings)
         self._last_time = [float("inf")] * len(self.views)
         for i in range(len(self.views)):
             self.reset_memory(i)

@@ -4,10 +4,11 @@ State (15): the vehicle ``[x, y, z, psi, u, v, w, r]``, unknown generalised load
 (N, N, N, N m: surge/heave/yaw loads add to the commanded wrench, ``d_Y`` is the model's sway disturbance
 slot), the heading bias ``b_psi`` (rad), the gyro bias ``b_r`` (rad/s) and the DVL scale-factor error ``s``.
 
-Prediction: :func:`auv_env.physics.dynamics.rk4_step` (no second copy of Eq. 3) with the controller's
-*nominal* coefficients, the wrench the thrusters deliver for the action the controller sent (it knows what it
-commanded and the thruster model) plus the estimated loads; its Jacobian comes from CasADi (the same
-function evaluated symbolically, differentiated exactly). Loads ``d_X, d_Z, d_N`` are random walks, ``d_Y`` an
+Prediction: the environments' integrator (:func:`auv_env.physics.dynamics.integrate`, RK4 with sub-steps from
+the stiffness; no second copy of Eq. 3) with the controller's *nominal* coefficients, the wrench the thrusters
+deliver for the action the controller sent (it knows what it commanded and the thruster model) plus the
+estimated loads; its Jacobian is CasADi's exact derivative of :func:`auv_env.physics.dynamics.rk4_step` with
+the sub-step count the integrator picks at the estimate. Loads ``d_X, d_Z, d_N`` are random walks, ``d_Y`` an
 OU process (the default matches the env's default sway disturbance, std 2 N, 5 s), biases and scale are
 constants; white process noise on the velocities stands for the model error (plant coefficients, current).
 
@@ -28,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from auv_env.ops import wrap_angle
+from auv_env.ops import FLOAT_OPS, wrap_angle
 from auv_env.physics import dynamics
 from auv_env.sensing.navigation import Navigation
 
@@ -72,6 +73,25 @@ class FilterSettings:
                 raise ValueError(f"filter settings: {key} must be a positive number, got {value!r}")
 
 
+_JACOBIANS: dict[tuple, Any] = {}
+
+
+def _jacobian_function(coefficients: Any, dt: float, substeps: int, sway_decay: float) -> Any:
+    """CasADi ``(X, tau) -> dX_next/dX`` of the transition with ``substeps`` RK4 sub-steps, built once per model."""
+    key = (tuple(float(v) for v in dynamics.model_parameters(coefficients)), dt, substeps, sway_decay)
+    if key not in _JACOBIANS:
+        import casadi
+
+        X = casadi.SX.sym("X", DIM)
+        tau = casadi.SX.sym("tau", 3)
+        loads = X[8], X[9], X[10], X[11]
+        wrench = casadi.vertcat(tau[0] + loads[0], tau[1] + loads[2], tau[2] + loads[3])
+        vehicle = dynamics.rk4_step(X[:8], wrench, coefficients, dt, sway_disturbance=loads[1], substeps=substeps)
+        nxt = casadi.vertcat(vehicle, loads[0], sway_decay * loads[1], loads[2], loads[3], X[12:])
+        _JACOBIANS[key] = casadi.Function("ekf_jacobian", [X, tau], [casadi.jacobian(nxt, X)])
+    return _JACOBIANS[key]
+
+
 class NavigationFilter:
     """EKF over :data:`STATE_NAMES` for one vehicle (numpy; one instance per sub-environment).
 
@@ -79,27 +99,19 @@ class NavigationFilter:
         navigation: The sensors' data sheet (noise levels and bias priors).
         coefficients: The controller's model (its nominal set), a :class:`coefficients.CoefficientSet`.
         dt: Prediction step (the env's control period, s).
-        substeps: RK4 sub-steps of the prediction.
+        substeps: Minimum RK4 sub-steps of the prediction (more where the state is stiff, as in the env).
         settings: Process-noise assumptions.
     """
 
     def __init__(self, navigation: Navigation, coefficients: Any, dt: float, substeps: int = 1,
                  settings: FilterSettings | None = None) -> None:
-        import casadi
-
         self.navigation = navigation
         self.coefficients = coefficients
         self.dt = float(dt)
         self.settings = s = settings or FilterSettings()
-        a = math.exp(-self.dt / s.sway_time)
-        X = casadi.SX.sym("X", DIM)
-        tau = casadi.SX.sym("tau", 3)
-        loads = X[8], X[9], X[10], X[11]
-        wrench = casadi.vertcat(tau[0] + loads[0], tau[1] + loads[2], tau[2] + loads[3])
-        vehicle = dynamics.rk4_step(X[:8], wrench, coefficients, self.dt, sway_disturbance=loads[1],
-                                    substeps=substeps)
-        nxt = casadi.vertcat(vehicle, loads[0], a * loads[1], loads[2], loads[3], X[12:])
-        self._transition = casadi.Function("ekf_transition", [X, tau], [nxt, casadi.jacobian(nxt, X)])
+        self._sway_decay = a = math.exp(-self.dt / s.sway_time)
+        self._params = dynamics.model_parameters(coefficients)
+        self.min_substeps = int(substeps)
         q = np.zeros(DIM)
         q[0:3] = s.position_noise[0] * self.dt
         q[3] = s.position_noise[1] * self.dt
@@ -157,10 +169,25 @@ class NavigationFilter:
 
     # -- steps ------------------------------------------------------------------------------------------
     def predict(self, tau: Any) -> None:
-        """Propagate one step under the delivered wrench ``tau = [tau_X, tau_Z, tau_N]`` (N, N, N m)."""
-        nxt, F = self._transition(self.x, np.asarray(tau, dtype=float))
-        F = np.asarray(F)
-        self.x = np.asarray(nxt).ravel()
+        """Propagate one step under the delivered wrench ``tau = [tau_X, tau_Z, tau_N]`` (N, N, N m).
+
+        The mean goes through the environments' integrator (:func:`auv_env.physics.dynamics.integrate`: RK4 with
+        sub-steps from the stiffness); the Jacobian is CasADi's exact derivative of RK4 with the sub-step count
+        that integrator picks at the current estimate (functions cached per count).
+        """
+        x = self.x
+        t = [float(v) for v in tau]
+        loads = x[_LOADS]
+        wrench = (t[0] + loads[0], t[1] + loads[2], t[2] + loads[3])
+        vehicle = dynamics.integrate(x[:8], wrench, self.coefficients, self.dt, sway_disturbance=loads[1],
+                                     min_substeps=self.min_substeps)
+        n = dynamics.substeps_for(float(dynamics.stiffness_bound(FLOAT_OPS, x[:8].tolist(), self._params, None)),
+                                  self.dt, self.min_substeps)
+        F = np.asarray(_jacobian_function(self.coefficients, self.dt, n, self._sway_decay)(x, t))
+        nxt = x.copy()
+        nxt[:8] = vehicle
+        nxt[9] = self._sway_decay * loads[1]
+        self.x = nxt
         self.P = F @ self.P @ F.T + self.Q
 
     def update(self, measurements: Mapping[str, Any]) -> None:
