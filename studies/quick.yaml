@@ -1,4 +1,5 @@
-# A CI-sized study (under a minute on 2 cores): LOS/PID and the NMPC on two tasks, two scenarios, one sweep.
+# A CI-sized study (about a minute on 2 idle cores: 52 s of CPU measured): LOS/PID and the NMPC on two tasks,
+# two scenarios, one sweep.
 #   python -m agents.study studies/quick.yaml --out runs/study_quick && python -m agents.study report runs/study_quick
 name: quick
 episodes: 4

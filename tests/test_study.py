@@ -291,3 +291,32 @@ def test_shipped_study_files_are_valid(name):
 
     study = load_study(Path(__file__).resolve().parents[1] / "studies" / name)
     assert study.tasks()
+
+
+def test_mpc_solve_times_per_episode_and_deadline_misses(tmp_path):
+    data = {"name": "mpc", "episodes": 2, "max_episode_steps": 10, "deadline": 0.01, "envs": ["auv_env/Waypoint-v0"],
+            "controllers": [{"name": "nmpc", "type": "mpc", "options": {"horizon": 5, "jit": False}}]}
+    run_study(study_from_dict(data), tmp_path / "mpc", workers=1, progress=False, log=lambda _: None)
+    rows = _rows(tmp_path / "mpc")
+    times = [np.array(json.loads(r["solve_times"])) for r in rows]
+    for row, t in zip(rows, times):
+        assert row["solve_count"] == row["steps"] == t.size == 10
+        assert row["solve_time_median"] == pytest.approx(np.median(t))
+        assert row["solve_time_max"] == pytest.approx(t.max())
+        assert row["solver_solves"] == 10
+    spec = json.loads(Store(tmp_path / "mpc").study_info()["spec"])
+    _, results = build_report(rows, spec, n_resamples=100)
+    assert results["solve_times"]["nmpc"]["misses"] == sum(int(np.sum(t > 0.01)) for t in times)
+    assert results["solve_times"]["nmpc"]["n"] == 20
+
+
+def test_controllers_are_built_once_per_worker():
+    from agents.study import runner
+
+    task = study_from_dict(SMALL).tasks()[0]
+    runner._CACHE.clear()
+    first = runner.run_task(task)
+    env, controller = runner._CACHE[runner._cache_key(task)]
+    second = runner.run_task(dict(task, episode=1, seed=task["seed"] + 1, key=(*task["key"][:5], 1)))
+    assert len(runner._CACHE) == 1 and runner._CACHE[runner._cache_key(task)][1] is controller
+    assert first["row"]["seed"] == task["seed"] and second["row"]["seed"] == task["seed"] + 1
