@@ -278,3 +278,20 @@ def test_curriculum_trains_in_stages_and_carries_the_normalizer(tmp_path):
                                                                              {"level": "extreme"}]})
     with pytest.raises(ConfigError, match="last curriculum stage"):
         load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": [{"level": "hard", "until": 5}]})
+
+
+def test_level_curriculum(tmp_path):
+    if not _scenario_supported():
+        pytest.skip("the env does not accept scenario= yet")
+    from agents.runs import run_environment
+
+    curriculum = [{"level": "nominal", "until": 64}, {"level": "moderate"}]
+    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "curriculum": curriculum}, timesteps=128,
+                   n_envs=2, seed=3, run_dir=str(tmp_path / "levels"), baselines=(), eval_episodes=1,
+                   progress_bar=False, env_overrides={"time_limit": 40})
+    meta = json.loads((folder / "meta.json").read_text())
+    assert [s["level"] for s in meta["curriculum"]] == ["nominal", "moderate"]
+    assert run_environment(folder)[1]["scenario"] == "moderate"
+    with pytest.raises(ConfigError, match="conflicts with the curriculum"):
+        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": curriculum,
+                                                             "env_kwargs": {"scenario": "hard"}})
