@@ -160,6 +160,24 @@ def test_resume_keeps_a_better_best_model_and_appends_the_history(tmp_path):
     assert meta["status"] == "complete" and meta["history"][0]["timesteps"] == 128
 
 
+def test_resume_after_a_kill_starts_from_the_newest_checkpoint_and_its_normalizer(tmp_path):
+    from agents.training import latest_snapshot
+
+    folder = _tiny_run(tmp_path / "run", steps=128)
+    assert latest_snapshot(folder, "ppo")[0].name == "model_final.zip"  # tie at 128 steps: the final model
+    # a run killed without saving: model_final.zip is older than the newest checkpoint
+    meta = json.loads((folder / "meta.json").read_text())
+    (folder / "meta.json").write_text(json.dumps({**meta, "timesteps": 64, "status": "running"}))
+    model_path, norm_path, steps = latest_snapshot(folder, "ppo")
+    assert (model_path.name, norm_path.name, steps) == ("model_128_steps.zip", "model_vecnormalize_128_steps.pkl", 128)
+    with norm_path.open("rb") as handle:
+        count = pickle.load(handle).obs_rms.count
+    train(resume=str(folder), timesteps=192, baselines=(), progress_bar=False)
+    final = load_policy(folder, which="final")
+    assert final.model.num_timesteps == 192
+    assert final.normalizer.obs_rms.count == pytest.approx(count + 2 + 64)
+
+
 def _wait_for(predicate, timeout, proc):
     deadline = time.time() + timeout
     while time.time() < deadline:
