@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 
 import coefficients as coefficient_sets
-from auv_env.ops import FLOAT_OPS, ArrayOps
+from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 from auv_env.physics.disturbances import FlowSum, Process, UniformFlow, make_current, make_sway_disturbance
 from auv_env.physics.thrusters import ThrusterLayout, ThrusterModel, layout_from_config
-from auv_env.physics.waves import WaveFlow, make_waves
+from auv_env.physics.waves import StepFlow, WaveFlow, make_waves
 from auv_env.scenarios.faults import make_thruster_faults
 from auv_env.scenarios.levels import LEVELS
 from auv_env.scenarios.loads import make_loads
@@ -384,61 +384,15 @@ class Simulation:
         waves = WaveFlow(tuple(wave_state), self.waves.components, self.waves.water_depth)
         return waves if current is None else FlowSum((UniformFlow(*current), waves))
 
-    def _flow_rate(self, ops: Any, state: Sequence[Any], p: Any, current: Any, wave_state: Any, t: Any) -> Any:
-        velocity = self._flow(current, wave_state).flow(ops, t, state[0], state[1], state[2])[:3]
-        return dynamics.stiffness_bound(ops, state, p, velocity)
-
-    def _flow_rows(self, ops: Any, counts: np.ndarray, state: Sequence[Any], tau: Sequence[Any], p: Any, d: Any,
-                   current: Any, wave_state: Any, t: Any) -> tuple[Any, ...]:
-        """RK4 in the flow where vehicle i takes ``counts[i]`` sub-steps (0: unchanged), grouped by count."""
-        out = [np.array(np.broadcast_to(c, (ops.n,)), dtype=float) for c in state]
-        for count in np.unique(counts):
-            if count == 0:
-                continue
-            rows = np.flatnonzero(counts == count)
-
-            def pick(x: Any, rows: np.ndarray = rows) -> Any:
-                return x[rows] if isinstance(x, np.ndarray) and x.ndim == 1 else x
-
-            sub = ArrayOps(len(rows))
-            result = dynamics.rk4_flow_components(
-                sub, [pick(c) for c in state], [pick(c) for c in tau], dynamics.ModelParameters(*map(pick, p)),
-                self.dt, pick(d), self._flow(None if current is None else [pick(c) for c in current],
-                                             [pick(c) for c in wave_state]), pick(t), sub.abs, int(count))
-            for arr, value in zip(out, result):
-                arr[rows] = value
-        return tuple(out)
-
-    def _integrate_in_waves(self, ops: Any, state: Sequence[Any], tau: Sequence[Any], p: Any, d: Any, current: Any,
-                            wave_state: Any, t: Any) -> tuple[Any, ...]:
-        """One step in the waves: sub-steps from the stiffness in the local flow, checked at the step's end.
-
-        The same rule as :func:`auv_env.physics.dynamics.integrate_components` (the count a single vehicle in its
-        state gets, on floats and arrays alike), with the integrator of the time- and space-varying flow.
-        """
-        dt, minimum = self.dt, self.substeps
-        if not ops.batched:
-            rate = self._flow_rate(ops, state, p, current, wave_state, t)
-            n = dynamics.substeps_for(rate, dt, minimum)
-
-            def run(count: int) -> tuple[Any, ...]:
-                return dynamics.rk4_flow_components(ops, state, tau, p, dt, d, self._flow(current, wave_state), t,
-                                                    ops.abs, count)
-
-            out = run(n)
-            n_end = dynamics.substeps_for(max(rate, self._flow_rate(ops, out, p, current, wave_state, t + dt)), dt,
-                                          minimum)
-            return run(n_end) if n_end > n else out
-        rate = self._flow_rate(ops, state, p, current, wave_state, t)
-        n = dynamics.substeps_array(rate, dt, minimum)
-        out = self._flow_rows(ops, n, state, tau, p, d, current, wave_state, t)
-        end_rate = self._flow_rate(ops, out, p, current, wave_state, t + dt)
-        n_end = dynamics.substeps_array(np.maximum(rate, end_rate), dt, minimum)
-        redo = n_end > n
-        if redo.any():
-            again = self._flow_rows(ops, np.where(redo, n_end, 0), state, tau, p, d, current, wave_state, t)
-            out = tuple(np.where(redo, b, a) for a, b in zip(out, again))
-        return out
+    def _step_flow(self, ops: Any, state: Sequence[Any], current: Any, wave_state: Any, t: Any) -> Any:
+        """This control step's flow: exact at every RK4 stage, or its expansion at the step's start (waves docs)."""
+        flow = self._flow(current, wave_state)
+        if self.waves.evaluation == "stage":
+            return flow
+        c, sn = ops.cos(state[3]), ops.sin(state[3])
+        xdot, ydot = state[4] * c - state[5] * sn, state[4] * sn + state[5] * c
+        values = flow.flow(ops, t, state[0], state[1], state[2], xdot, ydot, state[6])
+        return StepFlow(tuple(values[:3]), tuple(values[3:]), t)
 
     def step(self, ops: Any, sim: SimState, params: dynamics.ModelParameters, ref: Mapping[str, Any],
              action: Sequence[Any], noise: Sequence[Any], stress_noise: Sequence[Any] = ()) -> StepResult:
@@ -470,7 +424,9 @@ class Simulation:
         if self.waves is None:
             s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, cur, self.substeps)
         else:
-            s = self._integrate_in_waves(ops, previous, plant_tau, params, d, cur, stress["waves"], sim.t)
+            s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, None, self.substeps,
+                                              flow=self._step_flow(ops, previous, cur, stress["waves"], sim.t),
+                                              time=sim.t)
         # NaN compares False, so this also catches non-finite states; the diverged vehicle keeps its last state.
         ok = (ops.abs(s[4]) + ops.abs(s[5]) + ops.abs(s[6]) + ops.abs(s[7])) < RUNAWAY_SPEED
         if ops.batched:

@@ -325,69 +325,79 @@ def substeps_array(rate: np.ndarray, dt: float, minimum: int = 1) -> np.ndarray:
 
 
 def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
-                         disturbance: Any, current: Sequence[Any] | None, minimum: int = 1) -> tuple[Any, ...]:
+                         disturbance: Any, current: Sequence[Any] | None, minimum: int = 1, *, flow: Any = None,
+                         time: Any = 0.0) -> tuple[Any, ...]:
     """One step of ``dt`` s of Eq. 3 by RK4 with sub-steps chosen from the stiffness (the environments' integrator).
 
     The count comes from :func:`stiffness_bound` at the start of the step (:func:`substeps_for`, at least
     ``minimum``) and is checked at its end, since the inputs can spin the vehicle up within the step; if the end asks
     for more, the step is redone with them. Floats or ``(N,)`` arrays (``ops.batched``): on arrays every vehicle gets
     exactly the count a single vehicle in its state would get, so single and vector environments agree.
+
+    ``flow``: a time- and space-varying flow (waves, see :func:`rk4_flow_components`) instead of the uniform
+    ``current``; ``time`` is then the time at the start of the step.
     """
+
+    def rate(s: Sequence[Any], t: Any) -> Any:
+        water = current if flow is None else flow.flow(ops, t, s[0], s[1], s[2])[:3]
+        return stiffness_bound(ops, s, p, water)
+
+    def run(count: int) -> tuple[Any, ...]:
+        if flow is None:
+            return rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, count)
+        return rk4_flow_components(ops, state, tau, p, dt, disturbance, flow, time, ops.abs, count)
+
+    start = rate(state, time)
     if not ops.batched:
-        rate = stiffness_bound(ops, state, p, current)
-        n = substeps_for(rate, dt, minimum)
-        out = rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, n)
-        n_end = substeps_for(max(rate, stiffness_bound(ops, out, p, current)), dt, minimum)
-        if n_end > n:
-            out = rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, n_end)
-        return out
-    rate = stiffness_bound(ops, state, p, current)
-    n = substeps_array(rate, dt, minimum)
-    out = _rk4_rows(ops, state, tau, p, dt, disturbance, current, n)
-    n_end = substeps_array(np.maximum(rate, stiffness_bound(ops, out, p, current)), dt, minimum)
+        n = substeps_for(start, dt, minimum)
+        out = run(n)
+        n_end = substeps_for(max(start, rate(out, time + dt)), dt, minimum)
+        return run(n_end) if n_end > n else out
+
+    def run_rows(counts: np.ndarray) -> tuple[Any, ...]:
+        top = int(counts.max())
+        if counts.min() == top:
+            return run(top)
+        if flow is None:
+            def derivative(_: Any, s: Sequence[Any]) -> tuple[Any, ...]:
+                return _equations_of_motion(ops, s[3], s[4], s[5], s[6], s[7], tau, p, disturbance, current, ops.abs)
+        else:
+            def derivative(t: Any, s: Sequence[Any]) -> tuple[Any, ...]:
+                return _flow_derivative(ops, t, *s, tau, p, disturbance, flow, ops.abs)
+        return _rk4_rows(state, derivative, dt, counts, time)
+
+    n = substeps_array(start, dt, minimum)
+    out = run_rows(n)
+    n_end = substeps_array(np.maximum(start, rate(out, time + dt)), dt, minimum)
     redo = n_end > n
     if redo.any():
-        again = _rk4_rows(ops, state, tau, p, dt, disturbance, current, np.where(redo, n_end, 0))
+        again = run_rows(np.where(redo, n_end, 0))
         out = tuple(np.where(redo, b, a) for a, b in zip(out, again))
     return out
 
 
-def _rk4_rows(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float, disturbance: Any,
-              current: Sequence[Any] | None, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+def _rk4_rows(state: Sequence[Any], derivative: Callable[[Any, Sequence[Any]], tuple[Any, ...]], dt: float,
+              counts: np.ndarray, time: Any) -> tuple[np.ndarray, ...]:
     """RK4 over a batch where row i takes ``counts[i]`` sub-steps of ``dt / counts[i]`` (rows with 0: unchanged).
 
     One pass of ``max(counts)`` sub-steps with a per-row step; a row that has taken its count is held. Each row's
-    arithmetic is the scalar RK4's, operation for operation, so a row equals a single vehicle's step.
+    arithmetic is the scalar RK4's (:func:`rk4_components`, :func:`rk4_flow_components`) operation for operation,
+    so a row equals a single vehicle's step.
     """
-    top = int(counts.max())
-    if top == 0:
-        return tuple(state)
-    if counts.min() == top:
-        return rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, top)
-    f = _equations_of_motion
-    absf = ops.abs
     h = dt / np.maximum(counts, 1)
     half = 0.5 * h
     sixth = h / 6.0
-    x, y, z, psi, u, v, w, r = state
-    for i in range(top):
-        k1 = f(ops, psi, u, v, w, r, tau, p, disturbance, current, absf)
-        k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
-               tau, p, disturbance, current, absf)
-        k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
-               tau, p, disturbance, current, absf)
-        k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
-               tau, p, disturbance, current, absf)
+    st = tuple(state)
+    for i in range(int(counts.max())):
+        t0 = time + i * h
+        k1 = derivative(t0, st)
+        k2 = derivative(t0 + half, tuple(a + half * b for a, b in zip(st, k1)))
+        k3 = derivative(t0 + half, tuple(a + half * b for a, b in zip(st, k2)))
+        k4 = derivative(t0 + h, tuple(a + h * b for a, b in zip(st, k3)))
         active = counts > i
-        x = np.where(active, x + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]), x)
-        y = np.where(active, y + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]), y)
-        z = np.where(active, z + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]), z)
-        psi = np.where(active, psi + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]), psi)
-        u = np.where(active, u + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]), u)
-        v = np.where(active, v + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]), v)
-        w = np.where(active, w + sixth * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6]), w)
-        r = np.where(active, r + sixth * (k1[7] + 2.0 * (k2[7] + k3[7]) + k4[7]), r)
-    return (x, y, z, psi, u, v, w, r)
+        st = tuple(np.where(active, a + sixth * (b1 + 2.0 * (b2 + b3) + b4), a)
+                   for a, b1, b2, b3, b4 in zip(st, k1, k2, k3, k4))
+    return st
 
 
 def _check_length(name: str, values: Sequence[Any], n: int) -> None:
