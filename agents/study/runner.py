@@ -14,6 +14,7 @@ import math
 import os
 import socket
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -121,12 +122,24 @@ def open_study_folder(study: Study, out: str | Path, resume: bool) -> Store:
 
 
 # -- backends -------------------------------------------------------------------------------------------------
+def _watch_parent(parent: int) -> None:
+    """Pool-worker initializer: exit when the runner is gone (a ``kill -9`` of it must not leave workers behind)."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="parent-watch").start()
+
+
 def _local_results(tasks: list[dict[str, Any]], workers: int) -> Iterator[dict[str, Any]]:
     """Results as they finish on a spawned process pool, at most 2 x workers tasks in flight (1: in-process)."""
     if workers == 1:
         yield from map(run_task, tasks)
         return
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_watch_parent,
+                             initargs=(os.getpid(),)) as pool:
         pending = iter(tasks)
         running = set()
         try:
