@@ -71,9 +71,9 @@ class PlantView:
         if self.oracle or self.navigation is None:
             return np.array(self._pick(self._env.state), dtype=float)
         if self.filter is not None:
-            if self._filter_time != self.time():
-                raise RuntimeError("the navigation filter has not been advanced to this step: call the "
-                                   "controller's predict() (or advance_filter) first")
+            t = self.time()
+            if self._filter_time != t:  # read outside predict(): bring the filter up to date first
+                self.advance_filter(new_episode=self._filter_time is None or t == 0.0 or t < self._filter_time)
             return self.filter.estimate
         return np.array(self._pick(self._env.navigation_estimate), dtype=float)
 
@@ -141,6 +141,8 @@ class PlantView:
             for _ in range(steps):
                 self.filter.predict(self._tau_applied)
             self.filter.update(self.measurements())
+            if not np.all(np.isfinite(self.filter.x)):  # never hand a controller NaN: start again from the readings
+                self.filter.reset(self.measurements(), self._pick(self._env.navigation_estimate))
         self._filter_time = t
 
     def record_action(self, action: np.ndarray) -> None:
@@ -259,10 +261,10 @@ class Controller:
         for i, view in enumerate(self.views):
             t = view.time()
             new_episode = bool(starts[i] or t < self._last_time[i] or t == 0.0)
+            view.advance_filter(new_episode)  # first, so reset_memory may read the new episode's estimate
             if new_episode:
                 self.reset_memory(i)
             self._last_time[i] = t
-            view.advance_filter(new_episode)
             action = np.asarray(self.to_action(self.wrench(i, view)), dtype=np.float32)
             view.record_action(action)
             actions.append(action)

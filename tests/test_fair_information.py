@@ -239,3 +239,23 @@ def test_mpc_succeeds_with_moderate_navigation_noise():
             pass
         assert info["episode_metrics"]["success"], seed
     assert math.isfinite(np.median(ctrl.stats["solve_times"]))
+
+
+def test_reading_the_view_between_steps_changes_nothing():
+    """view.state() outside predict() brings the filter up to date once; the actions stay the same."""
+    runs = []
+    for peek in (False, True):
+        env = gym.make(WAYPOINT, navigation="hard")
+        ctrl = LOSPIDController(env)
+        obs, _ = env.reset(seed=7)
+        actions, peeked = [], []
+        for _ in range(15):
+            if peek:
+                peeked.append(ctrl.views[0].state())
+            action, _ = ctrl.predict(obs)
+            actions.append(action)
+            if peek:
+                np.testing.assert_array_equal(ctrl.views[0].state(), peeked[-1])
+            obs, *_ = env.step(action)
+        runs.append(np.array(actions))
+    np.testing.assert_array_equal(runs[0], runs[1])
