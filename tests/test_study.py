@@ -127,6 +127,14 @@ def test_folder_refuses_another_study_and_a_rerun_without_resume(small_run, caps
     with pytest.raises(ValueError, match="not a study folder"):
         run_study(study_from_dict(SMALL), small_run / "..", progress=False)
     assert len(_rows(small_run)) == 32
+    foreign = small_run.parent / "foreign"
+    foreign.mkdir()
+    sqlite3.connect(foreign / "results.sqlite").execute("CREATE TABLE mine (x)").connection.commit()
+    before = (foreign / "results.sqlite").read_bytes()
+    for args in (["report", str(foreign)], ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--out",
+                                            str(foreign), "--resume"]):
+        assert main(args) == 2
+    assert (foreign / "results.sqlite").read_bytes() == before
 
 
 @pytest.mark.parametrize("args", [

@@ -26,7 +26,7 @@ import numpy as np
 
 from agents.evaluate import UsageError, load_user_policy, make_controller, make_env, run_episodes
 from agents.study.spec import SCHEMA_VERSION, Study, StudyError
-from agents.study.store import DB_NAME, Store
+from agents.study.store import DB_NAME, Store, check_study_db
 
 CACHE_SIZE = 32  # (env, controller) pairs kept per worker; a study cycles through its cells in order
 _CACHE: collections.OrderedDict[str, tuple[Any, Any]] = collections.OrderedDict()
@@ -101,6 +101,7 @@ def open_study_folder(study: Study, out: str | Path, resume: bool) -> Store:
         raise UsageError(f"--out {str(out)!r} is a file; give a folder")
     db = out / DB_NAME
     if db.exists():
+        check_study_db(db)
         store = Store(out)
         info = store.study_info()
         if info.get("hash") != study.hash:

@@ -120,11 +120,23 @@ class Store:
         return out
 
 
+def check_study_db(path: Path) -> None:
+    """Refuse (without changing it) a ``results.sqlite`` that is not a study store."""
+    try:
+        with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as conn:
+            tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    except sqlite3.DatabaseError as exc:
+        raise UsageError(f"{path}: not a study database ({exc})") from None
+    if not {"study", "episodes"} <= tables:
+        raise UsageError(f"{path}: an SQLite file without the study tables; not a study folder")
+
+
 def open_existing(folder: str | Path) -> Store:
     """The store of an existing study folder (for the report); one clear error otherwise."""
     folder = Path(folder)
     if not (folder / DB_NAME).is_file():
         raise UsageError(f"{folder}: no {DB_NAME}; not a study folder")
+    check_study_db(folder / DB_NAME)
     try:
         store = Store(folder)
         info = store.study_info()
