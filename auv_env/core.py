@@ -256,18 +256,21 @@ class Simulation:
         self.prediction_substeps = self._prediction_substeps()
 
     def _prediction_substeps(self) -> int:
-        """A fixed sub-step count meeting the accuracy bound over the nominal plant's operating envelope.
+        """A fixed sub-step count for model-based controllers' predictions (their model is the nominal set).
 
-        The envelope is every combination of the steady speeds each axis reaches at full authority (surge,
-        heave, yaw) and half the surge speed in sway, with 20 % margin, in still water; a model-based
-        controller predicts with it (its model is the nominal set, so the plant's adaptive rule is not needed).
+        The sub-step rule evaluated at a fast turn at top speed - full-authority surge speed, 10 % of it in sway,
+        half the full-authority heave speed and 30 % of the full-moment yaw rate - which covers the closed-loop
+        operating envelope: over LOS/PID episodes on all four tasks the one-step prediction error against the
+        plant stays below :data:`~auv_env.physics.dynamics.RK4_TOLERANCE` (tests/test_accuracy.py; with hong2022
+        this gives 5 sub-steps, and 3 already keep the error below 7e-4). The rule's worst corner (every speed at
+        its maximum at once, which the thrusters cannot produce together) would ask 18.
         """
         c = self.nominal
         pos, _ = self.layout.wrench_limits
         u = dynamics.steady_speed(c.X_u, c.X_uu, float(pos[0]))
         w = dynamics.steady_speed(c.Z_w, c.Z_ww, float(pos[1]) + abs(c.weight - c.buoyancy))
         r = dynamics.steady_speed(c.N_r, c.N_rr, float(pos[2]))
-        envelope = (0.0, 0.0, 0.0, 0.0, 1.2 * u, 0.6 * u, 1.2 * w, 1.2 * r)
+        envelope = (0.0, 0.0, 0.0, 0.0, u, 0.1 * u, 0.5 * w, 0.3 * r)
         rate = dynamics.stiffness_bound(FLOAT_OPS, envelope, dynamics.model_parameters(c), None)
         return dynamics.substeps_for(rate, self.dt, self.substeps)
 
@@ -390,9 +393,12 @@ class Simulation:
         if self.waves.evaluation == "stage":
             return flow
         c, sn = ops.cos(state[3]), ops.sin(state[3])
-        xdot, ydot = state[4] * c - state[5] * sn, state[4] * sn + state[5] * c
-        values = flow.flow(ops, t, state[0], state[1], state[2], xdot, ydot, state[6])
-        return StepFlow(tuple(values[:3]), tuple(values[3:]), t)
+        xdot, ydot, zdot = state[4] * c - state[5] * sn, state[4] * sn + state[5] * c, state[6]
+        dt = self.dt
+        start = flow.flow(ops, t, state[0], state[1], state[2], xdot, ydot, zdot)
+        end = flow.flow(ops, t + dt, state[0] + dt * xdot, state[1] + dt * ydot, state[2] + dt * zdot, xdot, ydot,
+                        zdot)
+        return StepFlow(tuple(start), tuple(end), t, dt)
 
     def step(self, ops: Any, sim: SimState, params: dynamics.ModelParameters, ref: Mapping[str, Any],
              action: Sequence[Any], noise: Sequence[Any], stress_noise: Sequence[Any] = ()) -> StepResult:

@@ -196,3 +196,27 @@ def test_failure_reason_broaching():
         if terminated or truncated:
             break
     assert terminated and info["failure"] == "broached"
+
+
+def test_prediction_substeps_meet_the_bound_in_closed_loop():
+    """Model-based controllers predict with Simulation.prediction_substeps RK4 steps: over LOS/PID episodes on every
+    task the one-step prediction (with the plant's inputs) stays within RK4_TOLERANCE of the accurate plant."""
+    from agents.los_pid import LOSPIDController
+
+    worst = 0.0
+    for env_id in IDS:
+        env = gym.make(env_id)
+        n = env.unwrapped.simulation.prediction_substeps
+        assert 1 < n < dynamics.MAX_SUBSTEPS
+        controller = LOSPIDController(env)
+        obs, _ = env.reset(seed=0)
+        for _ in range(300):
+            u = env.unwrapped
+            before = u.state
+            obs, _, terminated, truncated, _ = env.step(controller.predict(obs)[0])
+            predicted = dynamics.rk4_step(before, u.tau, u.coefficients, 0.2, u.sway_disturbance_value,
+                                          u.current_value, substeps=n)
+            worst = max(worst, _velocity_error(predicted, u.state))
+            if terminated or truncated:
+                break
+    assert worst < dynamics.RK4_TOLERANCE
