@@ -169,3 +169,28 @@ def test_waves_move_a_passive_vehicle_with_the_orbital_velocity():
     amplitude = 0.5 * (max(heave[80:]) - min(heave[80:]))
     # the orbit's vertical semi-axis at depth z is a exp(-k z) (a = H / 2)
     assert amplitude == pytest.approx(0.5 * math.exp(-k * z0), rel=0.1)
+
+
+def test_waves_evaluated_twice_per_step_stay_close_to_every_stage():
+    # One control step of the default (Hermite interpolant of the step's ends) against the exact flow at every RK4
+    # stage, from the same states along a trajectory (a trajectory comparison would measure the vehicle's
+    # directional instability, not the flow).
+    import copy
+
+    waves = {"height": 2.0, "period": 4.5, "direction": 0.3, "spectrum": "regular"}
+    exact = gym.make("auv_env/DepthHeading-v0", waves={**waves, "evaluation": "stage"}, disturbance=None,
+                     depth_range=(3.0, 3.0)).unwrapped
+    fast = gym.make("auv_env/DepthHeading-v0", waves=waves, disturbance=None, depth_range=(3.0, 3.0)).unwrapped
+    exact.reset(seed=1)
+    fast.reset(seed=1)
+    k = (2 * math.pi / 4.5) ** 2 / 9.81
+    orbital = 1.0 * (2 * math.pi / 4.5) * math.exp(-k * 3.0)  # orbital speed at the start depth, ~0.77 m/s
+    worst = 0.0
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        fast._sim_state = copy.deepcopy(exact._sim_state)
+        action = rng.uniform(-1, 1, 3)
+        exact.step(action)
+        fast.step(action)
+        worst = max(worst, float(np.max(np.abs(exact.state[4:] - fast.state[4:]))))
+    assert worst < 0.01 * orbital

@@ -21,6 +21,14 @@ Spectra: ``"regular"`` is one component of height ``height`` (amplitude ``height
 ``dw`` over ``[0.5, 3] w_p``, each jittered uniformly inside its bin per episode (so the record does not repeat),
 with amplitudes ``sqrt(2 S(w_i) dw)`` rescaled so that ``4 sqrt(sum a_i^2 / 2) = height`` exactly.
 
+Evaluation in the environment: ``evaluation="step"`` (default) evaluates the flow exactly twice per control step,
+at its start and at its end on the straight path the vehicle's velocity at the start predicts (velocity and rate
+along the path, the analytic ones), and integrates the step with the cubic Hermite interpolant of the two
+(:class:`StepFlow`): the interpolation error is about ``(w dt)^4 / 384`` of the orbital velocity (2e-5 at
+T = 4.5 s, dt = 0.2 s), plus what the vehicle's departure from the straight path within one step changes
+(``k |dp|``, a few 1e-3); a test bounds the difference. ``"stage"`` evaluates the flow at every RK4 stage
+(exact to the integrator, several times slower in the vector env).
+
 Limits (what this leaves out): linear theory (small steepness; the steepness ``height / wavelength`` of the
 peak component must stay below 1/7, the breaking limit); long-crested (no directional spreading); the wave
 field is undisturbed by the vehicle (no diffraction/radiation) and exerts no loads beyond the flow (no
@@ -42,6 +50,7 @@ from auv_env.ops import TWO_PI
 #: Gravitational acceleration (m/s^2).
 GRAVITY = 9.81
 SPECTRA = ("regular", "jonswap")
+EVALUATIONS = ("step", "stage")
 #: Accepted significant heights (m): up to a rough sea (sea state 6).
 MAX_HEIGHT = 6.0
 #: Accepted periods (s).
@@ -99,6 +108,7 @@ class Waves:
         components: Number of spectral components (JONSWAP), 1-64.
         gamma: JONSWAP peak-enhancement factor, in [1, 7].
         water_depth: Water depth (m), or None for deep water.
+        evaluation: ``"step"`` (once per control step, linear over it) or ``"stage"`` (every RK4 stage).
     """
 
     height: float = 1.0
@@ -108,6 +118,7 @@ class Waves:
     components: int = 10
     gamma: float = 3.3
     water_depth: float | None = None
+    evaluation: str = "step"
 
     def __post_init__(self) -> None:
         height, period = _number("height", self.height), _number("period", self.period)
@@ -116,6 +127,8 @@ class Waves:
         if not PERIOD_RANGE[0] <= period <= PERIOD_RANGE[1]:
             raise ValueError(f"{_OWNER}: period must lie in [{PERIOD_RANGE[0]:g}, {PERIOD_RANGE[1]:g}] s, "
                              f"got {self.period!r}")
+        if self.evaluation not in EVALUATIONS:
+            raise ValueError(f"{_OWNER}: evaluation must be one of {list(EVALUATIONS)}, got {self.evaluation!r}")
         if self.spectrum not in SPECTRA:
             raise ValueError(f"{_OWNER}: spectrum must be one of {list(SPECTRA)}, got {self.spectrum!r}")
         if isinstance(self.components, bool) or not isinstance(self.components, (int, np.integer)) or not (
@@ -225,6 +238,35 @@ class WaveFlow:
                 ah = ah + aw * w * c_z * s
                 ad = ad + aw * w * s_z * c
         return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
+
+
+@dataclass(frozen=True)
+class StepFlow:
+    """A flow over one control step ``[t0, t0 + dt]``: the cubic Hermite interpolant in time of its ends.
+
+    ``start``/``end`` are ``(v_n, v_e, v_d, a_n, a_e, a_d)`` of a flow at the step's start and end (velocity and
+    rate of change along the vehicle's path); the interpolant is uniform in space.
+    """
+
+    start: tuple[Any, ...]
+    end: tuple[Any, ...]
+    t0: Any
+    dt: float
+
+    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
+             zdot: Any = None) -> tuple[Any, ...]:
+        """Interpolated velocity at ``t`` and its time derivative."""
+        dt = self.dt
+        u = (t - self.t0) / dt
+        u2 = u * u
+        u3 = u2 * u
+        h00, h10, h01, h11 = 2.0 * u3 - 3.0 * u2 + 1.0, (u3 - 2.0 * u2 + u) * dt, 3.0 * u2 - 2.0 * u3, (u3 - u2) * dt
+        d00, d10, d01, d11 = (6.0 * u2 - 6.0 * u) / dt, 3.0 * u2 - 4.0 * u + 1.0, (6.0 * u - 6.0 * u2) / dt, \
+            3.0 * u2 - 2.0 * u
+        a, b = self.start, self.end
+        velocity = [h00 * a[i] + h10 * a[i + 3] + h01 * b[i] + h11 * b[i + 3] for i in range(3)]
+        rate = [d00 * a[i] + d10 * a[i + 3] + d01 * b[i] + d11 * b[i + 3] for i in range(3)]
+        return (*velocity, *rate)
 
 
 def make_waves(spec: Any) -> Waves | None:
