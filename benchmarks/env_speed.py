@@ -2,11 +2,14 @@
 
 * single env through ``gymnasium.make`` (default wrappers) vs ``Pendulum-v1``: steps/s ratio (goal >= 0.7);
 * native vector env at 1024 sub-environments: env-steps/s (goal >= 1e6) and the ratio against
-  ``SyncVectorEnv`` over the same id (goal >= 30).
+  ``SyncVectorEnv`` over the same id (goal >= 30);
+* the same vector env with ``scenario=LEVEL`` (default ``hard``: every stressor on) against the nominal one,
+  interleaved (goal >= 0.5).
 
 Trials are interleaved and the median is reported; the first trial of each is a warm-up and dropped.
 
     python benchmarks/env_speed.py [--ids auv_env/Waypoint-v0 ...] [--num-envs 1024] [--trials 7]
+        [--scenario hard] [--scenario-only]
 """
 
 from __future__ import annotations
@@ -41,9 +44,9 @@ def single_rate(env_id: str, steps: int, seed: int = 0) -> float:
     return rate
 
 
-def vector_rate(env_id: str, num_envs: int, steps: int, mode: str, seed: int = 0) -> float:
-    """Env-steps per second of a vector env (``mode``: vector_entry_point or sync)."""
-    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode=mode)
+def vector_rate(env_id: str, num_envs: int, steps: int, mode: str, seed: int = 0, **kwargs: object) -> float:
+    """Env-steps per second of a vector env (``mode``: vector_entry_point or sync; ``kwargs``: env keywords)."""
+    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode=mode, **kwargs)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
@@ -66,9 +69,26 @@ def main() -> None:
     parser.add_argument("--vector-steps", type=int, default=300)
     parser.add_argument("--sync-steps", type=int, default=10)
     parser.add_argument("--json", help="also write the results here")
+    parser.add_argument("--scenario", default="hard", help="level compared with nominal in the vector env")
+    parser.add_argument("--scenario-only", action="store_true", help="only the scenario-vs-nominal comparison")
     args = parser.parse_args()
     results = {}
     for env_id in args.ids:
+        nominal, stressed = [], []
+        for trial in range(max(3, args.trials // 2)):
+            v = vector_rate(env_id, args.num_envs, args.vector_steps, "vector_entry_point", trial)
+            h = vector_rate(env_id, args.num_envs, args.vector_steps, "vector_entry_point", trial,
+                            scenario=args.scenario)
+            if trial:
+                nominal.append(v)
+                stressed.append(h)
+        ratio = statistics.median(h / v for v, h in zip(nominal, stressed))
+        results[env_id] = {f"vector_{args.scenario}_env_steps_per_s": statistics.median(stressed),
+                           f"vector_{args.scenario}_vs_nominal": ratio}
+        print(f"{env_id:28s} vector[{args.num_envs}] scenario={args.scenario}: {statistics.median(stressed):10.0f}/s "
+              f"= {ratio:.2f}x nominal ({statistics.median(nominal):.0f}/s)", flush=True)
+        if args.scenario_only:
+            continue
         ratios, pend, ours = [], [], []
         for trial in range(args.trials):
             p = single_rate("Pendulum-v1", args.single_steps, trial)
@@ -84,7 +104,7 @@ def main() -> None:
             if trial:
                 vec.append(v)
                 sync.append(s)
-        results[env_id] = {
+        results[env_id] |= {
             "single_steps_per_s": statistics.median(ours),
             "pendulum_steps_per_s": statistics.median(pend),
             "single_vs_pendulum": statistics.median(ratios),
