@@ -5,8 +5,10 @@
 
 Every cell is scored by :func:`agents.evaluate.run_episodes` (episode i on seed ``seed + i``; the same seeds at
 every level, so the start poses and references are the same). Prints, per task and controller, the success rate
-and the task error (mean of the episodes' ``rms_<error>`` metric: Waypoint distance, PathFollowing cross-track,
-DepthHeading depth, StationKeeping distance) at each level, then checks the issue's two criteria:
+and the task error at each level - Waypoint: time to goal (s; an episode that does not reach the goal counts the
+time limit, 60 s: the RMS distance falls when a vehicle circles a goal it cannot hit), PathFollowing: RMS
+cross-track error (m), DepthHeading: RMS depth error (m), StationKeeping: RMS distance (m) - then checks the
+issue's two criteria:
 
 * ordered: for each controller, success never rises and the task error never falls from one level to the next
   (within the sampling noise of a success rate: one episode);
@@ -31,8 +33,16 @@ from auv_env.scenarios import LEVELS
 
 TASK_IDS = {"waypoint": "auv_env/Waypoint-v0", "path_following": "auv_env/PathFollowing-v0",
             "depth_heading": "auv_env/DepthHeading-v0", "station_keeping": "auv_env/StationKeeping-v0"}
-TASK_ERROR = {"waypoint": "rms_distance", "path_following": "rms_cross_track", "depth_heading": "rms_depth",
+TASK_ERROR = {"waypoint": "time_to_goal", "path_following": "rms_cross_track", "depth_heading": "rms_depth",
               "station_keeping": "rms_distance"}
+
+
+def task_error(task: str, row: dict, time_limit_s: float) -> float:
+    """The task's error of one episode (see the module docstring)."""
+    if task == "waypoint":
+        reached = row["success"] and np.isfinite(row["time_to_goal"])
+        return float(row["time_to_goal"]) if reached else time_limit_s
+    return float(row[TASK_ERROR[task]])
 
 
 def run_cell(controller: str, task: str, level: str, episodes: int, seed: int) -> dict:
@@ -41,8 +51,9 @@ def run_cell(controller: str, task: str, level: str, episodes: int, seed: int) -
     ctrl = make_controller(controller, env)
     start = time.perf_counter()
     rows = run_episodes(ctrl, env, episodes, seed)["rows"]
+    limit_s = env.unwrapped.time_limit * env.unwrapped.simulation.dt
     env.close()
-    errors = np.array([r[TASK_ERROR[task]] for r in rows])
+    errors = np.array([task_error(task, r, limit_s) for r in rows])
     return {"controller": controller, "task": task, "level": level, "episodes": episodes,
             "success": float(np.mean([r["success"] for r in rows])), "error": float(np.mean(errors)),
             "error_std": float(np.std(errors)), "failed": float(np.mean([r["failed"] for r in rows])),
