@@ -156,11 +156,11 @@ def _solver_counters(controller: Any) -> dict[str, Any] | None:
 def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record: bool = False) -> dict[str, Any]:
     """Run ``episodes`` episodes on seeds ``seed, seed + 1, ...``; returns per-episode metrics (and a trajectory).
 
-    Returns ``{"rows": [...], "trajectory": (T, 8) array of episode 0 if record, "solve_times": [...]}``: each row
-    has ``episode, seed, return, steps, wall_time`` and every ``info["episode_metrics"]`` entry; for a controller
-    with ``stats["solve_times"]`` (the MPC) also ``solve_count, solve_time_mean/median/p90/max`` (s) and the
-    episode's increments of its integer counters (``solver_failures``, ``solver_late``, ...); ``solve_times`` then
-    holds each episode's raw solve times (one list per episode).
+    Returns ``{"rows": [...], "trajectory": (T, 8) array of episode 0 if record, "episode_solve_times": [...]}``:
+    each row has ``episode, seed, return, steps, wall_time`` and every ``info["episode_metrics"]`` entry; for a
+    controller with ``stats["solve_times"]`` (the MPC) also ``solve_count, solve_time_mean/median/p90/max`` (s) and the
+    episode's increments of its integer counters (``solver_failures``, ``solver_late``, ...);
+    ``episode_solve_times`` then holds each episode's raw solve times (one list per episode; empty otherwise).
     """
     rows, trajectory, episode_times = [], [], []
     for i in range(episodes):
@@ -191,7 +191,7 @@ def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record
             row["solve_time_p90"] = float(np.quantile(times, 0.9)) if times.size else math.nan
             row.update({f"solver_{k}": int(after[k] - before.get(k, 0)) for k in after if k != "n_times"})
         rows.append(row)
-    return {"rows": rows, "trajectory": np.array(trajectory), "solve_times": episode_times}
+    return {"rows": rows, "trajectory": np.array(trajectory), "episode_solve_times": episode_times}
 
 
 def summarize(rows: list[dict[str, Any]]) -> dict[str, tuple[float, float]]:

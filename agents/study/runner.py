@@ -63,7 +63,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
     row = result["rows"][0]
     row["episode"] = task["episode"]
     row["dt"] = float(env.unwrapped.simulation.dt)
-    solve_times = result["solve_times"][0] if result["solve_times"] else None
+    solve_times = result["episode_solve_times"][0] if result["episode_solve_times"] else None
     return {"key": task["key"], "env_id": task["env_id"], "row": row, "solve_times": solve_times,
             "worker": f"{socket.gethostname()}:{os.getpid()}"}
 
