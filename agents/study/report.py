@@ -403,8 +403,10 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
             bins = np.geomspace(lo, max(hi, lo * 1.01), 50)
             for ctrl, t in all_times.items():
                 ax.hist(t, bins=bins, histtype="step", label=ctrl)
-            if deadline:
-                ax.axvline(deadline, color="red", ls="--", label="deadline")
+            dts = {r["dt"] for r in timed}
+            line = deadline or (dts.pop() if len(dts) == 1 else None)
+            if line:
+                ax.axvline(line, color="red", ls="--", label=f"deadline {line:g} s")
             ax.set(xscale="log", xlabel="solve time (s)", ylabel="solves", title="MPC solve times")
             ax.legend(fontsize=8)
             fig.tight_layout()
