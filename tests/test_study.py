@@ -293,7 +293,7 @@ def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     assert not (tmp_path / "bad").exists()
 
 
-@pytest.mark.parametrize("name", ["quick.yaml", "scaling.yaml"])
+@pytest.mark.parametrize("name", ["quick.yaml", "scaling.yaml", "calibration.yaml"])
 def test_shipped_study_files_are_valid(name):
     from pathlib import Path
 
