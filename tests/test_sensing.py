@@ -151,7 +151,7 @@ def test_dvl_dropout_rate_and_hold(p):
             assert est[4] == m["dvl_u"]
 
 
-@pytest.mark.parametrize(("rate", "std"), [(1.0, 1.0), (0.3, 3.0)])
+@pytest.mark.parametrize(("rate", "std"), [(1.0, 1.0), (0.3, 3.0), (10.0, 0.5)])
 def test_usbl_fix_timing_and_noise(rate, std):
     nav = Navigation(usbl_std=std, usbl_rate_hz=rate)
     period = 1.0 / rate
@@ -161,8 +161,8 @@ def test_usbl_fix_timing_and_noise(rate, std):
         t0 = first[9]
         fixes = [k for k, (m, _) in enumerate(rows) if m["fix_valid"] == 1.0]
         # a fix arrives in the first step ending at or after each scheduled time t0 + j period
-        expected = [math.ceil((t0 + j * period) / DT - 1e-9) - 1 for j in range(int((600 * DT - t0) / period) + 1)]
-        expected = [k for k in expected if k < 600]
+        scheduled = [math.ceil((t0 + j * period) / DT - 1e-9) - 1 for j in range(int((600 * DT - t0) / period) + 1)]
+        expected = sorted({k for k in scheduled if k < 600})  # at most one fix per step
         assert fixes == expected
         for k in fixes:
             m = rows[k][0]
