@@ -59,7 +59,7 @@ NAV_STATE_NAMES: tuple[str, ...] = ("x", "y", "z", "psi", "u", "v", "w", "r", "p
                                     "dvl_scale_error", "heading_bias", "gyro_bias")
 _DEG = math.pi / 180.0
 
-#: Data-sheet values of the issue's levels (the scenario table of :mod:`auv_env.scenarios` is authoritative).
+#: Data-sheet values of the issue's levels; :mod:`auv_env.scenarios` levels name these presets (others: defaults).
 PRESETS: Mapping[str, Mapping[str, float]] = {
     "moderate": {"dvl_std": 0.01, "depth_std": 0.02, "heading_std_deg": 0.5},
     "hard": {"dvl_std": 0.04, "dvl_scale": 0.007, "depth_std": 0.1, "heading_std_deg": 3.0, "heading_bias_deg": 1.0,
