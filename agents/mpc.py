@@ -1,43 +1,58 @@
-"""Nonlinear MPC on the shared model: multiple shooting, built once per controller with CasADi.
+"""Nonlinear MPC on the shared model: one compiled stage function, coefficients and references as parameters.
 
-The prediction model is :func:`auv_env.physics.dynamics.rk4_step` evaluated symbolically - the plant's own equations,
-no second copy - with the controller's *own* coefficient set (default: the env's nominal set) and the smooth
-``|a| ~ sqrt(a^2 + eps^2)`` option. The thruster model is the env's: the normalised wrench is allocated with
-the pseudo-inverse, the first-order lag is propagated exactly (thrust states, mean thrust over a step), and
-every thruster force is constrained to its limits (the thrust polytope). With the plant's coefficients and no
-disturbance the one-step prediction equals the env's next state to rounding (a test checks it).
+Model. The prediction model is :func:`auv_env.physics.dynamics.rk4_step` evaluated symbolically - the plant's own
+equations, no second copy - with the smooth ``|a| ~ sqrt(a^2 + eps^2)`` and ``Simulation.prediction_substeps`` RK4
+sub-steps per control step (a fixed count meeting the plant's accuracy bound over the operating envelope). The thruster
+model is the env's (pseudo-inverse allocation of the normalised wrench, exact first-order lag with thrust states, mean
+thrust over a step; every thruster force is constrained to its limits: the thrust polytope). The model's 13
+coefficients (:class:`auv_env.physics.dynamics.ModelParameters`), the disturbance estimates and the task reference
+are CasADi *parameters*: one compiled problem per task, horizon and thruster layout serves every coefficient set -
+the nominal one, the plant's (``oracle=True``) or an online estimate (``adaptive=True``) - with no recompilation.
 
-Decision variables are ordered stage-wise ``[x0, u0, x1, u1, ..., xN]`` and constraints as initial value, then
-per stage the shooting gap and the thrust polytope, so structure-exploiting solvers see the OCP structure.
+State of the OCP: ``[x, y, z, psi, u, v, w, r, thrust per thruster (with lag), previous control (3)]``; keeping the
+previous control in the state makes the control-rate penalty stage-wise, so the QP is a plain OCP-structured QP.
+
+Cost. The task owns it (:meth:`auv_env.tasks.base.Task.control_residuals`, :meth:`~auv_env.tasks.base.Task.
+control_reference`, default weights ``Task.control_weights``): every stage cost is a sum of squared residuals, so the
+Gauss-Newton Hessian is exact in the residuals. This module adds only the generic terms: control effort, control rate
+and the terminal factor (:data:`GENERIC_WEIGHTS`). A task without a control definition fails at construction.
+
+Build. ONE stage function ``(x_k, u_k, p_k) -> (x_{k+1}, A_k, B_k, r_k, Jx_k, Ju_k)`` and one terminal function are
+generated, compiled to C with gcc (cached on disk, seconds) and mapped over the horizon; without a compiler CasADi's
+virtual machine runs them (slower, same results).
 
 Solver routes (``solver=``):
 
-* ``"ipopt"``: the multiple-shooting NLP solved by plain IPOPT, warm-started from the shifted previous primal and
-  dual solution - the reference;
-* ``"gn"``: Gauss-Newton SQP on the same cost (every stage cost is a sum of squared residuals) in single-shooting
-  form: the states are eliminated, each iteration is one dense QP in the N x 3 controls (DAQP by default),
-  iterated to convergence;
-* ``"rti"`` (default): the real-time iteration of ``gn`` - one Gauss-Newton QP per control step from the shifted
-  previous plan (a full ``gn`` solve when there is no plan, at an episode's first step).
+* ``"rti"`` (default): real-time iterations of Gauss-Newton SQP on the multiple-shooting problem, warm-started from
+  the shifted previous trajectory (``rti_iterations`` QPs per control step; a full ``gn`` solve at an episode's first
+  step). ``qp_solver="hpipm"`` (default) solves the OCP-structured QP with HPIPM's Riccati-based interior point;
+  a dense solver (``"daqp"``, ``"qpoases"``, ...) gets the condensed QP in the N x 3 controls;
+* ``"gn"``: the same iterated to convergence;
+* ``"ipopt"``: the multiple-shooting NLP (exact Hessian) with IPOPT, warm-started from the shifted primal and dual
+  solution - the reference.
 
-CasADi's fatrop and ``sqpmethod``+``qrqp`` were tried on this problem and did not converge reliably; they are not
-offered.
+Robustness: a failed solve (non-finite or out-of-bounds step, solver status) or a late one (wall time above
+``max_solve_time``) falls back to the shifted previous plan, then to a safe action (no thrust but buoyancy
+compensation); every case is counted in :attr:`MPCController.stats`, logged, and never raises during an episode.
 
-Robustness: a failed solve (solver status) or a late one (wall time above ``max_solve_time``) falls back to the
-shifted previous plan, then to a safe action (no thrust but buoyancy compensation); every case is counted in
-:attr:`MPCController.stats`, logged, and never raises during an episode.
-
-Offset-free tracking (``offset_free=True``): a surge and a sway disturbance force are estimated from the one-step
-prediction error of the body velocities (first-order filter), and fed into the model (surge: added to tau_X;
-sway: the model's ``sway_disturbance``), held constant over the horizon.
+Offset-free tracking (``offset_free=True``): surge and sway disturbance forces estimated from the one-step prediction
+error (first-order filter), fed into the model as parameters. Delay compensation: with a known action delay the
+controller predicts through the already-sent, not yet applied actions (``PlantView.pending_actions()``) before its
+first free control. Adaptive NMPC (``adaptive=True``): :class:`RecursiveLeastSquares` on Eq. 3's equation-error
+regressors updates the model parameters online from the measured trajectory.
 """
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
+import os
+import shutil
+import subprocess
 import time
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import casadi as ca
@@ -45,23 +60,46 @@ import numpy as np
 
 import coefficients as coefficient_sets
 from agents.base import Controller, PlantView
-from auv_env.ops import FLOAT_OPS, wrap_angle
+from auv_env import ops as backend_ops
+from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
+from auv_env.physics.dynamics import ModelParameters, model_parameters
+from auv_env.physics.thrusters import ThrusterModel
+from coefficients.schema import HYDRODYNAMIC_NAMES
 
 log = logging.getLogger(__name__)
 SOLVERS = ("rti", "gn", "ipopt")
-QP_SOLVERS = ("daqp", "qpoases", "osqp", "qrqp", "proxqp")
+#: QP solvers of the Gauss-Newton routes: ``hpipm`` gets the sparse OCP-structured QP, the others the condensed one.
+QP_SOLVERS = ("hpipm", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
+#: Weights the MPC adds to every task's cost: control effort, control rate (per step) and the terminal factor.
+GENERIC_WEIGHTS = {"effort": 0.5, "rate": 2.0, "terminal": 5.0}
+#: Weight of the shooting gaps (l1) in the merit function of the Gauss-Newton line search.
+MERIT_PENALTY = 1e3
+N_THETA = len(ModelParameters._fields)
+#: The 12 hydrodynamic coefficients the adaptive MPC estimates (mass, I_z, W and B are known).
+HYDRO_NAMES = HYDRODYNAMIC_NAMES
 
-DEFAULT_WEIGHTS: dict[str, dict[str, float]] = {
-    "waypoint": {"position": 2.0, "depth": 2.0, "bearing": 20.0, "sway": 2.0, "yaw_rate": 2.0, "effort": 0.5,
-                 "rate": 2.0, "terminal": 5.0, "huber": 5.0},
-    "path_following": {"position": 1.0, "depth": 2.0, "course": 10.0, "speed": 5.0, "yaw_rate": 2.0,
-                       "effort": 0.5, "rate": 2.0, "terminal": 5.0, "cruise_speed": 0.9, "lead": 1.0},
-    "depth_heading": {"depth": 4.0, "heading": 40.0, "speed": 60.0, "yaw_rate": 1.0, "effort": 0.5, "rate": 2.0,
-                      "terminal": 5.0},
-    "station_keeping": {"position": 4.0, "depth": 4.0, "heading": 2.0, "velocity": 4.0, "yaw_rate": 2.0,
-                        "effort": 0.5, "rate": 2.0, "terminal": 5.0, "huber": 3.0},
-}
+
+class _CasadiOps:
+    """CasADi elementary operations for the tasks' generic code (used until ``auv_env.ops.CASADI_OPS`` exists)."""
+
+    batched = False
+    cos, sin, sqrt, exp = staticmethod(ca.cos), staticmethod(ca.sin), staticmethod(ca.sqrt), staticmethod(ca.exp)
+    atan2, abs = staticmethod(ca.atan2), staticmethod(ca.fabs)
+    minimum, maximum = staticmethod(ca.fmin), staticmethod(ca.fmax)
+
+    @staticmethod
+    def clip(x: Any, low: Any, high: Any) -> Any:
+        """``x`` limited to ``[low, high]``."""
+        return ca.fmin(ca.fmax(x, low), high)
+
+    @staticmethod
+    def where(cond: Any, a: Any, b: Any) -> Any:
+        """``a`` where ``cond`` else ``b``."""
+        return ca.if_else(cond, a, b)
+
+
+CASADI_OPS = backend_ops.casadi_ops() if hasattr(backend_ops, "casadi_ops") else _CasadiOps()
 
 
 @dataclass(frozen=True)
@@ -71,44 +109,52 @@ class MPCConfig:
     Attributes:
         horizon: Number of shooting intervals N (default 20).
         step: Prediction step (s); default: the env's control period.
+        delay_compensation: Predict through the already-sent actions of a known delay (``pending_actions``).
         solver: One of :data:`SOLVERS` (``rti`` default, ``gn``, ``ipopt``).
+        qp_solver: QP solver of the Gauss-Newton routes (:data:`QP_SOLVERS`; ``hpipm`` default).
         coefficients: The controller's model set (name, path or set); default: the env's nominal set.
+        oracle: Use the plant's true coefficients each episode (``PlantView.coefficients()``): an oracle baseline.
+        adaptive: Estimate the coefficients online (:class:`RecursiveLeastSquares`).
         smooth_abs: Epsilon of the smooth absolute value in the model.
-        weights: Overrides of :data:`DEFAULT_WEIGHTS` for the env's task.
-        qp_solver: QP solver of the Gauss-Newton routes (a CasADi ``conic`` plugin).
+        substeps: RK4 sub-steps of the prediction; default: ``Simulation.prediction_substeps``.
+        weights: Overrides of the task's ``control_weights`` and of :data:`GENERIC_WEIGHTS`.
         max_iter: Iteration cap: IPOPT iterations, or Gauss-Newton iterations of ``gn`` (and of ``rti`` when it
             has no warm start, at the first step of an episode).
         rti_iterations: Gauss-Newton iterations per control step of ``rti`` (1 is the classic RTI).
-        jit: Compile the Gauss-Newton residual/Jacobian function to C with the system compiler (gcc), about ten
-            times faster than CasADi's virtual machine; cached on disk (see :func:`compiled`), so only the first
-            build of a given problem pays the compilation (about 20 s); falls back to the virtual machine.
+        jit: Compile the stage function to C with gcc (cached on disk, see :func:`compiled`); falls back to the VM.
         max_solve_time: A solve slower than this (s) counts as late and its plan is not used; default: no limit.
         depth_bounds: Optional ``(min, max)`` depth constraint (m) on the predicted states.
         max_speed: Optional bound on ``|u|`` (m/s).
         offset_free: Estimate and compensate surge/sway disturbance forces (module docstring).
         estimator_gain: First-order filter gain of the disturbance estimate, in (0, 1].
-        solver_options: Extra options passed to the CasADi solver.
+        forgetting: Forgetting factor of the adaptive estimator, in (0, 1].
+        solver_options: Extra options passed to the CasADi solver (IPOPT or the QP solver).
     """
 
     horizon: int = 20
     step: float | None = None
+    delay_compensation: bool = True
     solver: str = "rti"
-    qp_solver: str = "daqp"
+    qp_solver: str = "hpipm"
     coefficients: Any = None
+    oracle: bool = False
+    adaptive: bool = False
     smooth_abs: float = 1e-3
+    substeps: int | None = None
     weights: dict[str, float] = field(default_factory=dict)
     max_iter: int = 100
-    rti_iterations: int = 4
+    rti_iterations: int = 2
     jit: bool = True
     max_solve_time: float | None = None
     depth_bounds: tuple[float, float] | None = None
     max_speed: float | None = None
     offset_free: bool = False
     estimator_gain: float = 0.3
+    forgetting: float = 0.995
     solver_options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.horizon, int) and self.horizon >= 1):
+        if isinstance(self.horizon, bool) or not (isinstance(self.horizon, int) and self.horizon >= 1):
             raise ValueError(f"horizon must be a positive integer, got {self.horizon!r}")
         if self.solver not in SOLVERS:
             raise ValueError(f"solver must be one of {list(SOLVERS)}, got {self.solver!r}")
@@ -116,332 +162,442 @@ class MPCConfig:
             raise ValueError(f"qp_solver must be one of {list(QP_SOLVERS)}, got {self.qp_solver!r}")
         if self.step is not None and not self.step > 0:
             raise ValueError(f"step must be positive, got {self.step!r}")
+        if self.substeps is not None and not (isinstance(self.substeps, int) and self.substeps >= 1):
+            raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
+        if not (isinstance(self.rti_iterations, int) and self.rti_iterations >= 1):
+            raise ValueError(f"rti_iterations must be a positive integer, got {self.rti_iterations!r}")
         if not 0 < self.estimator_gain <= 1:
             raise ValueError(f"estimator_gain must lie in (0, 1], got {self.estimator_gain!r}")
+        if not 0 < self.forgetting <= 1:
+            raise ValueError(f"forgetting must lie in (0, 1], got {self.forgetting!r}")
+        for name in ("oracle", "adaptive", "offset_free", "jit", "delay_compensation"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        if self.oracle and self.adaptive:
+            raise ValueError("oracle and adaptive exclude each other (the oracle already knows the coefficients)")
+
+
+def theta_of(coeffs: Any) -> np.ndarray:
+    """The 13 model parameters (``ModelParameters`` order) of a coefficient set, as the MPC's parameter vector."""
+    return np.array([float(v) for v in model_parameters(coeffs)], dtype=float)
 
 
 class NMPC:
-    """The optimal control problem and its solver for one task (shared by all sub-environments)."""
+    """The optimal control problem and its solvers for one task, horizon and thruster layout (all sub-envs)."""
 
-    def __init__(self, simulation: Any, model: coefficient_sets.CoefficientSet, config: MPCConfig) -> None:
+    def __init__(self, simulation: Any, config: MPCConfig) -> None:
         self.sim = simulation
-        self.model = model
         self.config = config
-        self.task = simulation.task.name
-        if self.task not in DEFAULT_WEIGHTS:
-            raise ValueError(f"NMPC has no cost for task {self.task!r}")
-        unknown = sorted(set(config.weights) - set(DEFAULT_WEIGHTS[self.task]))
+        self.task = simulation.task
+        if self.task.control_weights is None or type(self.task).control_residuals is _task_base().control_residuals \
+                or type(self.task).control_reference is _task_base().control_reference:
+            raise ValueError(f"NMPC: task {self.task.name!r} defines no control cost: implement Task.control_weights, "
+                             "Task.control_reference and Task.control_residuals (auv_env/tasks/base.py)")
+        defaults = {**GENERIC_WEIGHTS, **self.task.control_weights}
+        unknown = sorted(set(config.weights) - set(defaults))
         if unknown:
-            known = sorted(DEFAULT_WEIGHTS[self.task])
-            raise ValueError(f"unknown weight(s) {unknown} for task {self.task}; known: {known}")
-        self.weights = {**DEFAULT_WEIGHTS[self.task], **config.weights}
+            raise ValueError(f"unknown weight(s) {unknown} for task {self.task.name}; known: {sorted(defaults)}")
+        self.weights = {**defaults, **config.weights}
+        bad = [k for k, v in self.weights.items() if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0)]
+        if bad:
+            raise ValueError(f"weights {bad} must be non-negative numbers")
         self.N = config.horizon
-        self.dt = config.step or simulation.dt
+        self.dt = float(config.step or simulation.dt)
+        self.substeps = config.substeps or int(getattr(simulation, "prediction_substeps", simulation.substeps))
         layout = simulation.layout
         self.n_thr = layout.count
-        self.lag = simulation.thruster_lag
-        self.nx = 8 + (self.n_thr if self.lag else 0)
+        self.lag = bool(simulation.thruster_lag)
+        self.n_lag = self.n_thr if self.lag else 0
         self.nu = 3
-        self.n_ref = {"waypoint": 3, "path_following": 4, "depth_heading": 3, "station_keeping": 4}[self.task]
-        self._build()
-
-    # -- model -------------------------------------------------------------------------------------------
-    def _lag_factors(self) -> tuple[list[float], list[float]]:
-        decay, mean = [], []
-        for T in self.sim.layout.time_constants.tolist():
-            a = math.exp(-self.dt / T) if T > 0 else 0.0
-            decay.append(a)
-            mean.append(T / self.dt * (1.0 - a) if T > 0 else 0.0)
-        return decay, mean
-
-    def step_function(self) -> ca.Function:
-        """``F(x_aug, u, d) -> x_aug_next``: one prediction step (d = [surge, sway] disturbance forces)."""
-        x = ca.SX.sym("x", self.nx)
-        u = ca.SX.sym("u", self.nu)
-        d = ca.SX.sym("d", 2)
-        pos, _ = self.sim.layout.wrench_limits
-        pinv = self.sim.layout.pseudo_inverse
-        B = self.sim.layout.allocation_matrix
-        tau_cmd = ca.vertcat(*[u[j] * float(pos[j]) for j in range(3)])
-        commanded = ca.mtimes(ca.DM(pinv), tau_cmd)
-        if self.lag:
-            decay, mean = self._lag_factors()
-            forces = x[8:]
-            delivered = ca.vertcat(*[commanded[i] + (forces[i] - commanded[i]) * mean[i] for i in range(self.n_thr)])
-            forces_next = ca.vertcat(*[commanded[i] + (forces[i] - commanded[i]) * decay[i]
-                                       for i in range(self.n_thr)])
+        self.nx = 8 + self.n_lag + self.nu
+        self.n_ref = len(self.task.control_reference_names)
+        self.np = self.n_ref + N_THETA + 2
+        self.thrusters = ThrusterModel(layout, "wrench", self.dt, self.lag)  # the env's one thruster model
+        self.D = layout.pseudo_inverse * layout.wrench_limits[0][None, :]  # commanded forces = D u
+        self.f_min, self.f_max = layout.min_forces.astype(float), layout.max_forces.astype(float)
+        lo, hi = np.full(self.nx, -np.inf), np.full(self.nx, np.inf)
+        if config.depth_bounds is not None:
+            lo[2], hi[2] = config.depth_bounds
+        if config.max_speed is not None:
+            lo[4], hi[4] = -config.max_speed, config.max_speed
+        self.x_lb, self.x_ub = lo, hi
+        start = time.perf_counter()
+        self._build_stage_functions()
+        if config.solver == "ipopt":
+            self._build_ipopt()
+        elif config.qp_solver == "hpipm":
+            self._build_sparse_qp()
         else:
-            delivered = commanded
-        tau = ca.mtimes(ca.DM(B), delivered) + ca.vertcat(d[0], 0.0, 0.0)
-        nxt = dynamics.rk4_step(x[:8], tau, self.model, self.dt, d[1], None, smooth_abs=self.config.smooth_abs,
-                                substeps=self.sim.substeps)
-        out = ca.vertcat(nxt, forces_next) if self.lag else nxt
-        return ca.Function("F", [x, u, d], [out])
+            self._build_condensed_qp()
+        self.build_time = time.perf_counter() - start
 
-    # -- costs: every stage cost is a sum of squared residuals (Gauss-Newton friendly) ------------------------
-    def residuals(self, x: ca.SX, u: ca.SX, ref: ca.SX) -> ca.SX:
-        """Weighted residuals of one stage; the stage cost is their sum of squares.
+    # -- model and cost of one stage ---------------------------------------------------------------------------
+    def _split_p(self, p: Any) -> tuple[Any, Any, Any]:
+        ref = p[: self.n_ref]
+        theta = p[self.n_ref: self.n_ref + N_THETA]
+        d = p[self.n_ref + N_THETA: self.n_ref + N_THETA + 2]
+        return ref, theta, d
 
-        Heading-type terms use the pair ``(1 - cos e, sin e)``, whose squares add to ``2 (1 - cos e)``: smooth,
-        periodic, and quadratic near ``e = 0``. Position terms far from their target grow linearly
-        (``q / sqrt(1 + q / D^2)`` with ``q`` the squared distance), so a distant goal does not swamp the rest.
-        """
-        w = {k: math.sqrt(v) if k not in ("cruise_speed", "lead", "huber", "terminal") else v
-             for k, v in self.weights.items()}
-        px, py, pz, psi, uu, vv, _, r = (x[i] for i in range(8))
-        res = [w["effort"] * u]
-        if self.task == "waypoint":
-            dx, dy, dz = ref[0] - px, ref[1] - py, ref[2] - pz
-            q = dx * dx + dy * dy
-            scale = w["position"] / (1 + q / w["huber"] ** 2) ** 0.25
-            norm = ca.sqrt(q + 1.0)
-            cos_b = (ca.cos(psi) * dx + ca.sin(psi) * dy) / norm
-            sin_b = (ca.cos(psi) * dy - ca.sin(psi) * dx) / norm
-            fade = ca.sqrt(q / (q + 4.0)) * w["bearing"]  # the bearing terms fade inside ~2 m: heading is free there
-            res += [scale * dx, scale * dy, w["depth"] * dz, fade * (1 - cos_b), fade * sin_b, w["sway"] * vv,
-                    w["yaw_rate"] * r]
-        elif self.task == "path_following":
-            e = psi - ref[3]
-            res += [w["position"] * (px - ref[0]), w["position"] * (py - ref[1]), w["depth"] * (pz - ref[2]),
-                    w["course"] * (1 - ca.cos(e)), w["course"] * ca.sin(e), w["speed"] * (uu - self.weights[
-                        "cruise_speed"]), w["yaw_rate"] * r]
-        elif self.task == "depth_heading":
-            e = psi - ref[1]
-            res += [w["depth"] * (pz - ref[0]), w["heading"] * (1 - ca.cos(e)), w["heading"] * ca.sin(e),
-                    w["speed"] * (uu - ref[2]), w["yaw_rate"] * r]
-        else:
-            dx, dy, dz = ref[0] - px, ref[1] - py, ref[2] - pz
-            q = dx * dx + dy * dy
-            scale = w["position"] / (1 + q / w["huber"] ** 2) ** 0.25
-            e = psi - ref[3]
-            res += [scale * dx, scale * dy, w["depth"] * dz, w["heading"] * (1 - ca.cos(e)), w["heading"] * ca.sin(e),
-                    w["velocity"] * uu, w["velocity"] * vv, w["yaw_rate"] * r]
+    def _model(self, x: Any, u: Any, p: Any, substeps: int) -> Any:
+        """One prediction step of the augmented state (symbolic): the env's thruster model, then RK4 sub-steps."""
+        _, theta, d = self._split_p(p)
+        tm, ops = self.thrusters, CASADI_OPS
+        commanded, _ = tm.commanded_forces(ops, [u[i] for i in range(self.nu)], limit=False)
+        forces = [x[8 + i] for i in range(self.n_lag)] if self.lag else commanded
+        delivered, after = tm.respond(ops, forces, commanded)
+        tau = tm.wrench(ops, delivered)
+        tau = ca.vertcat(tau[0] + d[0], tau[1], tau[2])
+        nxt = dynamics.rk4_step(x[:8], tau, ModelParameters(*[theta[i] for i in range(N_THETA)]), self.dt, d[1],
+                                None, smooth_abs=self.config.smooth_abs, substeps=substeps)
+        return ca.vertcat(nxt, *(after if self.lag else []), u)
+
+    def _task_residuals(self, x: Any, u: Any, ref: Any) -> Any:
+        res = self.task.control_residuals(CASADI_OPS, [x[i] for i in range(8)], [u[i] for i in range(3)],
+                                          [ref[i] for i in range(self.n_ref)], self.weights)
         return ca.vertcat(*res)
 
-    def stage_cost_function(self) -> ca.Function:
-        """``l(x, u, ref)``: the stage cost (for closed-loop cost accounting)."""
-        x, u, ref = ca.SX.sym("x", self.nx), ca.SX.sym("u", self.nu), ca.SX.sym("ref", self.n_ref)
-        return ca.Function("l", [x, u, ref], [ca.sumsqr(self.residuals(x, u, ref))])
+    def stage_residuals(self, x: Any, u: Any, p: Any) -> Any:
+        """Residuals of one stage: the task's, control effort and control rate (previous control in the state)."""
+        ref, _, _ = self._split_p(p)
+        effort, rate = math.sqrt(self.weights["effort"]), math.sqrt(self.weights["rate"])
+        return ca.vertcat(self._task_residuals(x, u, ref), effort * u, rate * (u - x[self.nx - self.nu:]))
 
-    # -- problem -----------------------------------------------------------------------------------------
-    def _build(self) -> None:
-        N, nx, nu, nr = self.N, self.nx, self.nu, self.n_ref
-        F = self.step_function()
-        self.F = F
-        if self.config.solver != "ipopt":
-            self._build_gauss_newton()
-            return
+    def terminal_residuals(self, x: Any, p: Any) -> Any:
+        """Residuals of the terminal stage: the task's at zero control, times ``sqrt(terminal)``."""
+        ref, _, _ = self._split_p(p)
+        return math.sqrt(self.weights["terminal"]) * self._task_residuals(x, ca.DM.zeros(self.nu), ref)
+
+    def _build_stage_functions(self) -> None:
+        x, u, p = ca.SX.sym("x", self.nx), ca.SX.sym("u", self.nu), ca.SX.sym("p", self.np)
+        f = self._model(x, u, p, self.substeps)
+        # The linearisation uses a quarter of the sub-steps: with prediction_substeps >= 2 (dt rho)^1.25 a sub-step
+        # of the linearisation keeps h rho <= 2 (inside RK4's stability region), and an inexact Jacobian only slows
+        # the SQP's contraction - the gaps use the exact prediction, so the fixed point is the NLP's solution.
+        self.jacobian_substeps = max(1, math.ceil(self.substeps / 4))
+        f_lin = f if self.jacobian_substeps == self.substeps else self._model(x, u, p, self.jacobian_substeps)
+        r = self.stage_residuals(x, u, p)
+        rt = self.terminal_residuals(x, p)
+        self.F_sx = ca.Function("auv_mpc_f", [x, u, p], [f])
+        self.R_sx = ca.Function("auv_mpc_r", [x, u, p], [r])
+        self.RT_sx = ca.Function("auv_mpc_rt", [x, p], [rt])
+        stage = ca.Function("auv_mpc_stage", [x, u, p],
+                            [f, ca.jacobian(f_lin, x), ca.jacobian(f_lin, u), r, ca.jacobian(r, x), ca.jacobian(r, u)])
+        terminal = ca.Function("auv_mpc_terminal", [x, p], [rt, ca.jacobian(rt, x)])
+        self.stage, self.terminal = stage, terminal
+        self.n_res, self.n_res_t = int(r.numel()), int(rt.numel())
+        self.F = self.F_sx  # one numeric prediction step: F(x_aug, u, p_stage) (compiled with the QP data)
+        self.rollout = self.F_sx.mapaccum("auv_mpc_rollout", self.N)
+
+    def _compile(self, qp_data: ca.Function) -> None:
+        """The QP-data function (the stage code inside, mapped), one step and the rollout, compiled together."""
+        functions = [qp_data, self.F_sx, self.rollout]
+        if self.config.jit:
+            functions = compiled(functions)
+        self.qp_data, self.F, self.rollout = functions
+
+    def stage_cost(self, x_aug: np.ndarray, u: np.ndarray, p_stage: np.ndarray) -> float:
+        """The stage cost ``l(x, u, p)`` (sum of squared residuals), for closed-loop cost accounting."""
+        return float(ca.sumsqr(self.R_sx(x_aug, u, p_stage)))
+
+    # -- QP of one Gauss-Newton iteration -------------------------------------------------------------------
+    def _linearise(self, x0: ca.MX, X: ca.MX, U: ca.MX, P: ca.MX) -> tuple:
+        N = self.N
+        Xs = ca.horzcat(x0, X[:, : N - 1]) if N > 1 else x0
+        f, A, B, r, Jx, Ju = self.stage.map(N)(Xs, U, P[:, :N])
+        rt, Jxt = self.terminal(X[:, N - 1], P[:, N])
+        gaps = f - X  # F(x_k, u_k) - x_{k+1}
+        cost = ca.sumsqr(r) + ca.sumsqr(rt) + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))  # l1 merit
+        return A, B, r, Jx, Ju, rt, Jxt, gaps, cost
+
+    def _build_sparse_qp(self) -> None:
+        """The OCP-structured QP in ``[du0, dx1, du1, ..., dx_N]`` for HPIPM (x0 is fixed, hence eliminated)."""
+        N, nx, nu = self.N, self.nx, self.nu
+        x0, X, U, P = ca.MX.sym("x0", nx), ca.MX.sym("X", nx, N), ca.MX.sym("U", nu, N), ca.MX.sym("P", self.np, N + 1)
+        A, B, r, Jx, Ju, rt, Jxt, gaps, cost = self._linearise(x0, X, U, P)
+        reg = 1e-8
+        D = ca.DM(self.D)
+        nd = self.n_thr
+        H_blocks, g_parts, rows, lba, uba, lbx, ubx = [], [], [], [], [], [], []
+        n_var = nu + (N - 1) * (nx + nu) + nx
+        col = 0  # first column of stage k's variables
+        for k in range(N):
+            Ak, Bk = A[:, k * nx:(k + 1) * nx], B[:, k * nu:(k + 1) * nu]
+            Jxk, Juk, rk = Jx[:, k * nx:(k + 1) * nx], Ju[:, k * nu:(k + 1) * nu], r[:, k]
+            uk = U[:, k]
+            if k == 0:
+                J = Juk
+                width = nu
+            else:
+                J = ca.horzcat(Jxk, Juk)
+                width = nx + nu
+                lbx.append(ca.DM(self.x_lb) - X[:, k - 1])
+                ubx.append(ca.DM(self.x_ub) - X[:, k - 1])
+            lbx.append(-1.0 - uk)
+            ubx.append(1.0 - uk)
+            H_blocks.append(ca.mtimes(J.T, J) + reg * ca.DM.eye(width))
+            g_parts.append(ca.mtimes(J.T, rk))
+            # gap k: [A_k B_k] [dx_k; du_k] - dx_{k+1} = -gap_k, then the thrust polytope D du_k
+            gap_row = ca.horzcat(Ak, Bk) if k > 0 else Bk
+            rows.append(ca.horzcat(ca.MX(nx, col), gap_row, -ca.MX(ca.DM.eye(nx)), ca.MX(nx, n_var - col - width - nx)))
+            lba.append(-gaps[:, k])
+            uba.append(-gaps[:, k])
+            rows.append(ca.horzcat(ca.MX(nd, col + width - nu), ca.MX(D), ca.MX(nd, n_var - col - width)))
+            lba.append(ca.DM(self.f_min) - ca.mtimes(D, uk))
+            uba.append(ca.DM(self.f_max) - ca.mtimes(D, uk))
+            col += width
+        H_blocks.append(ca.mtimes(Jxt.T, Jxt) + reg * ca.DM.eye(nx))
+        g_parts.append(ca.mtimes(Jxt.T, rt))
+        lbx.append(ca.DM(self.x_lb) - X[:, N - 1])
+        ubx.append(ca.DM(self.x_ub) - X[:, N - 1])
+        H, g, Amat = ca.diagcat(*H_blocks), ca.vertcat(*g_parts), ca.vertcat(*rows)
+        opts: dict[str, Any] = {"error_on_fail": False, "print_problem": False, "N": N,
+                                "nx": [0] + [nx] * N, "nu": [nu] * N + [0], "ng": [nd] * N + [0],
+                                "hpipm": {"mode": "speed_abs", "iter_max": 30}}
+        opts.update(self.config.solver_options)
+        self.qp = ca.conic("auv_mpc_qp", "hpipm", {"h": H.sparsity(), "a": Amat.sparsity()}, opts)
+        lbx_v, ubx_v = ca.vertcat(*lbx), ca.vertcat(*ubx)
+        big = 1e8  # HPIPM wants finite bounds
+        # The QP data come from one MX function; HPIPM is called on them directly (called inside an MX function,
+        # CasADi 3.8's HPIPM interface crashes).
+        self._compile(ca.Function("auv_mpc_qp_data", [x0, X, U, P], [
+            H, g, Amat, ca.vertcat(*lba), ca.vertcat(*uba), ca.fmax(lbx_v, -big), ca.fmin(ubx_v, big), cost]))
+        starts = [0] + [nu + (k - 1) * (nx + nu) + nx for k in range(1, N)]
+        self._iu = np.concatenate([np.arange(s0, s0 + nu) for s0 in starts])
+        self._ix = np.concatenate([np.arange(nu + k * (nx + nu), nu + k * (nx + nu) + nx) for k in range(N)])
+        self.gn_step = self._sparse_step
+
+    def _sparse_step(self, data: tuple, X: np.ndarray, U: np.ndarray, x0: np.ndarray, P: np.ndarray) -> tuple:
+        """The step ``(dX, dU)`` of the QP whose data (from :attr:`qp_data`) are ``data``."""
+        H, g, A, lba, uba, lbx, ubx, _ = data
+        sol = self.qp(h=H, g=g, a=A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
+        w = np.asarray(sol["x"]).ravel()
+        if not self.qp.stats().get("success", True):
+            w = w * np.nan  # reported as a failed step
+        return w[self._ix].reshape(self.N, self.nx).T, w[self._iu].reshape(self.N, self.nu).T
+
+    def _build_condensed_qp(self) -> None:
+        """The QP in the N x 3 controls, condensing the multiple-shooting linearisation (dense QP solvers)."""
+        N, nx, nu = self.N, self.nx, self.nu
+        x0, X, U, P = ca.MX.sym("x0", nx), ca.MX.sym("X", nx, N), ca.MX.sym("U", nu, N), ca.MX.sym("P", self.np, N + 1)
+        A, B, r, Jx, Ju, rt, Jxt, gaps, cost = self._linearise(x0, X, U, P)
+        n_u = N * nu
+        G = ca.MX(nx, n_u)  # d x_k / d U (x_0 fixed)
+        h = ca.MX(nx, 1)  # d x_k at dU = 0 (the gaps propagated)
+        J_rows, r_rows, dX_G, dX_h = [], [], [], []
+        for k in range(N):
+            sel = ca.horzcat(ca.MX(nu, k * nu), ca.MX(ca.DM.eye(nu)), ca.MX(nu, n_u - (k + 1) * nu))
+            Jxk, Juk = Jx[:, k * nx:(k + 1) * nx], Ju[:, k * nu:(k + 1) * nu]
+            J_rows.append(ca.mtimes(Jxk, G) + ca.mtimes(Juk, sel))
+            r_rows.append(r[:, k] + ca.mtimes(Jxk, h))
+            Ak, Bk = A[:, k * nx:(k + 1) * nx], B[:, k * nu:(k + 1) * nu]
+            G = ca.mtimes(Ak, G) + ca.mtimes(Bk, sel)
+            h = ca.mtimes(Ak, h) + gaps[:, k]
+            dX_G.append(G)
+            dX_h.append(h)
+        J_rows.append(ca.mtimes(Jxt, G))
+        r_rows.append(rt + ca.mtimes(Jxt, h))
+        J, res = ca.vertcat(*J_rows), ca.vertcat(*r_rows)
+        H = ca.mtimes(J.T, J) + 1e-8 * ca.DM.eye(n_u)
+        g = ca.mtimes(J.T, res)
+        D = ca.DM(np.kron(np.eye(N), self.D))
+        Uv = ca.vec(U)
+        a_rows, lba, uba = [D], [ca.DM(np.tile(self.f_min, N)) - ca.mtimes(D, Uv)], []
+        uba.append(ca.DM(np.tile(self.f_max, N)) - ca.mtimes(D, Uv))
+        bounded = [i for i in range(nx) if np.isfinite(self.x_lb[i]) or np.isfinite(self.x_ub[i])]
+        for k in range(N):
+            for i in bounded:
+                a_rows.append(dX_G[k][i, :])
+                base = X[i, k] + dX_h[k][i]
+                lba.append(self.x_lb[i] - base)
+                uba.append(self.x_ub[i] - base)
+        Amat = ca.vertcat(*a_rows)
+        opts: dict[str, Any] = {"error_on_fail": False, "print_problem": False}
+        if self.config.qp_solver == "qpoases":
+            opts.update(printLevel="none", sparse=False)
+        opts.update(self.config.solver_options)
+        self.qp = ca.conic("auv_mpc_qp", self.config.qp_solver,
+                           {"h": ca.Sparsity.dense(n_u, n_u), "a": ca.Sparsity.dense(Amat.size1(), n_u)}, opts)
+        self._compile(ca.Function("auv_mpc_qp_data_dense", [x0, X, U, P], [
+            ca.densify(H), g, ca.densify(Amat), ca.vertcat(*lba), ca.vertcat(*uba), -1.0 - Uv, 1.0 - Uv, cost]))
+        self.gn_step = self._condensed_step
+
+    def _condensed_step(self, data: tuple, X: np.ndarray, U: np.ndarray, x0: np.ndarray, P: np.ndarray) -> tuple:
+        """One condensed Gauss-Newton step; the new states come from the exact rollout (single shooting)."""
+        H, g, A, lba, uba, lbx, ubx, _ = data
+        sol = self.qp(h=H, g=g, a=A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
+        dU = np.asarray(sol["x"]).reshape(self.N, self.nu).T
+        if not np.all(np.isfinite(dU)):
+            return dU, dU
+        X_new = np.asarray(self.rollout(x0, np.clip(U + dU, -1.0, 1.0), P[:, : self.N]))
+        return X_new - X, dU
+
+    def _solve_gauss_newton(self, x0: np.ndarray, P: np.ndarray, warm: dict | None) -> tuple[dict, bool, int]:
+        """Gauss-Newton SQP from ``warm`` (or a rollout under zero control).
+
+        ``rti`` takes ``rti_iterations`` full steps (the real-time iteration); ``gn`` and an episode's first solve
+        iterate up to ``max_iter`` times with a backtracking line search on the l1 merit function (cost plus
+        :data:`MERIT_PENALTY` times the shooting gaps), since full steps can cycle far from a solution.
+        """
+        if warm is None:
+            U = np.zeros((self.nu, self.N))
+            X = np.asarray(self.rollout(x0, U, P[:, : self.N])).reshape(self.nx, self.N)
+        else:
+            X, U = warm["X"].copy(), warm["U"].copy()
+        cold = warm is None or self.config.solver == "gn"
+        iterations = self.config.max_iter if cold else self.config.rti_iterations
+        ok, it = True, 0
+        data = self.qp_data(x0, X, U, P)
+        for it in range(iterations):
+            dX, dU = self.gn_step(data, X, U, x0, P)
+            if not (np.all(np.isfinite(dU)) and np.all(np.isfinite(dX))) or np.max(np.abs(dU)) > 2.0 + 1e-6:
+                ok = False  # an infeasible or failed QP returns no usable step
+                break
+            converged = np.max(np.abs(dU)) < 1e-4
+            if not cold:  # real-time iteration: full steps, no evaluation of the last iterate
+                X, U = X + dX, np.clip(U + dU, -1.0, 1.0)
+                if converged or it + 1 == iterations:
+                    break
+                data = self.qp_data(x0, X, U, P)
+                continue
+            merit, alpha = float(data[-1]), 1.0
+            while True:
+                X_new, U_new = X + alpha * dX, np.clip(U + alpha * dU, -1.0, 1.0)
+                data_new = self.qp_data(x0, X_new, U_new, P)
+                if float(data_new[-1]) <= merit or alpha < 0.1:
+                    break
+                alpha *= 0.5
+            X, U, data = X_new, U_new, data_new
+            if converged:
+                break
+        return {"X": X, "U": U}, ok, it + 1
+
+    # -- IPOPT reference ---------------------------------------------------------------------------------------
+    def _build_ipopt(self) -> None:
+        N, nx, nu = self.N, self.nx, self.nu
         X = [ca.SX.sym(f"x{k}", nx) for k in range(N + 1)]
         U = [ca.SX.sym(f"u{k}", nu) for k in range(N)]
-        x_init = ca.SX.sym("x_init", nx)
-        refs = ca.SX.sym("refs", nr, N + 1)
-        dist = ca.SX.sym("dist", 2)
-        u_prev = ca.SX.sym("u_prev", nu)
-        pinv_scaled = self.sim.layout.pseudo_inverse * self.sim.layout.wrench_limits[0][None, :]
-        f_min, f_max = self.sim.layout.min_forces, self.sim.layout.max_forces
-        w = []
-        g, lbg, ubg = [], [], []
-        lbw, ubw = [], []
-        state_lb = [-ca.inf] * nx
-        state_ub = [ca.inf] * nx
-        if self.config.depth_bounds is not None:
-            state_lb[2], state_ub[2] = self.config.depth_bounds
-        if self.config.max_speed is not None:
-            state_lb[4], state_ub[4] = -self.config.max_speed, self.config.max_speed
-        cost = 0
+        x_init, P = ca.SX.sym("x_init", nx), ca.SX.sym("P", self.np, N + 1)
+        w, g, lbg, ubg, lbw, ubw, cost = [], [], [], [], [], [], 0
         g.append(X[0] - x_init)
         lbg += [0.0] * nx
         ubg += [0.0] * nx
         for k in range(N):
             w += [X[k], U[k]]
-            lbw += (state_lb if k > 0 else [-ca.inf] * nx) + [-1.0] * nu
-            ubw += (state_ub if k > 0 else [ca.inf] * nx) + [1.0] * nu
-            g.append(X[k + 1] - F(X[k], U[k], dist))
+            lbw += ([-ca.inf] * nx if k == 0 else self.x_lb.tolist()) + [-1.0] * nu
+            ubw += ([ca.inf] * nx if k == 0 else self.x_ub.tolist()) + [1.0] * nu
+            g.append(X[k + 1] - self.F_sx(X[k], U[k], P[:, k]))
             lbg += [0.0] * nx
             ubg += [0.0] * nx
-            g.append(ca.mtimes(ca.DM(pinv_scaled), U[k]))  # thrust polytope
-            lbg += f_min.tolist()
-            ubg += f_max.tolist()
-            du = U[k] - (u_prev if k == 0 else U[k - 1])
-            cost += ca.sumsqr(self.residuals(X[k], U[k], refs[:, k])) + self.weights["rate"] * ca.sumsqr(du)
+            g.append(ca.mtimes(ca.DM(self.D), U[k]))
+            lbg += self.f_min.tolist()
+            ubg += self.f_max.tolist()
+            cost += ca.sumsqr(self.R_sx(X[k], U[k], P[:, k]))
         w.append(X[N])
-        lbw += state_lb
-        ubw += state_ub
-        cost += self.weights["terminal"] * ca.sumsqr(self.residuals(X[N], ca.DM.zeros(nu), refs[:, N]))
-        params = ca.vertcat(x_init, ca.vec(refs), dist, u_prev)
-        nlp = {"x": ca.vertcat(*w), "p": params, "f": cost, "g": ca.vertcat(*g)}
+        lbw += self.x_lb.tolist()
+        ubw += self.x_ub.tolist()
+        cost += ca.sumsqr(self.RT_sx(X[N], P[:, N]))
+        nlp = {"x": ca.vertcat(*w), "p": ca.vertcat(x_init, ca.vec(P)), "f": cost, "g": ca.vertcat(*g)}
         self.n_w = int(nlp["x"].numel())
         self.lbw, self.ubw = np.array(lbw, dtype=float), np.array(ubw, dtype=float)
         self.lbg, self.ubg = np.array(lbg, dtype=float), np.array(ubg, dtype=float)
-        self.solver = self._make_solver(nlp)
-
-    def _make_solver(self, nlp: dict) -> ca.Function:
         cfg = self.config
         opts: dict[str, Any] = {"print_time": False, "ipopt": {
             "print_level": 0, "sb": "yes", "max_iter": cfg.max_iter, "tol": 1e-6, "warm_start_init_point": "yes",
             "mu_init": 1e-3, "warm_start_bound_push": 1e-6, "warm_start_mult_bound_push": 1e-6}}
         opts.update(cfg.solver_options)
-        return ca.nlpsol("mpc", "ipopt", nlp, opts)
+        self.solver = ca.nlpsol("auv_mpc_ipopt", "ipopt", nlp, opts)
 
-    # -- Gauss-Newton route: single shooting, condensed dense QP ------------------------------------------------
-    def _build_gauss_newton(self) -> None:
-        N, nx, nu, nr = self.N, self.nx, self.nu, self.n_ref
-        F = self.F
-        U = ca.SX.sym("U", nu, N)
-        x_init = ca.SX.sym("x_init", nx)
-        refs = ca.SX.sym("refs", nr, N + 1)
-        dist = ca.SX.sym("dist", 2)
-        u_prev = ca.SX.sym("u_prev", nu)
-        rate, terminal = math.sqrt(self.weights["rate"]), math.sqrt(self.weights["terminal"])
-        x, res, bounded = x_init, [], []
-        for k in range(N):
-            res.append(self.residuals(x, U[:, k], refs[:, k]))
-            res.append(rate * (U[:, k] - (u_prev if k == 0 else U[:, k - 1])))
-            x = F(x, U[:, k], dist)
-            bounded += [x[2], x[4]]
-        res.append(terminal * self.residuals(x, ca.DM.zeros(nu), refs[:, N]))
-        r = ca.vertcat(*res)
-        u_vec = ca.vec(U)  # stage-major: u0, u1, ...
-        z = ca.vertcat(*bounded)
-        params = ca.vertcat(x_init, ca.vec(refs), dist, u_prev)
-        outputs = [r, ca.jacobian(r, u_vec), z, ca.jacobian(z, u_vec)]
-        self.gn = ca.Function("auv_mpc_gn", [u_vec, params], outputs)
-        if self.config.jit:
-            self.gn = compiled(self.gn)
-        pinv_scaled = self.sim.layout.pseudo_inverse * self.sim.layout.wrench_limits[0][None, :]
-        self.A_poly = np.kron(np.eye(N), pinv_scaled)
-        self.poly_lb = np.tile(self.sim.layout.min_forces, N)
-        self.poly_ub = np.tile(self.sim.layout.max_forces, N)
-        lo, hi = np.full(2 * N, -np.inf), np.full(2 * N, np.inf)
-        if self.config.depth_bounds is not None:
-            lo[0::2], hi[0::2] = self.config.depth_bounds
-        if self.config.max_speed is not None:
-            lo[1::2], hi[1::2] = -self.config.max_speed, self.config.max_speed
-        self.z_rows = np.flatnonzero(np.isfinite(lo) | np.isfinite(hi))
-        self.z_lb, self.z_ub = lo[self.z_rows], hi[self.z_rows]
-        n_u, n_a = N * nu, self.A_poly.shape[0] + len(self.z_rows)
-        qp_opts: dict[str, Any] = {"error_on_fail": False, "print_problem": False}
-        if self.config.qp_solver == "qpoases":
-            qp_opts.update(printLevel="none", sparse=False)
-        qp_opts.update(self.config.solver_options)
-        self.qp = ca.conic("gn_qp", self.config.qp_solver, {"h": ca.Sparsity.dense(n_u, n_u),
-                                                              "a": ca.Sparsity.dense(n_a, n_u)}, qp_opts)
-        # One Gauss-Newton step as a single CasADi function (Jacobian, Hessian, QP), so that only the N x 3 step
-        # crosses into Python: converting the 270 x 60 Jacobian to numpy would cost more than the QP.
-        Um, Pm = ca.MX.sym("U", n_u), ca.MX.sym("p", params.numel())
-        rm, Jm, zm, Jzm = self.gn(Um, Pm)
-        H = ca.mtimes(Jm.T, Jm) + 1e-6 * ca.DM.eye(n_u)
-        g = ca.mtimes(Jm.T, rm)
-        A = ca.DM(self.A_poly)
-        lba, uba = ca.DM(self.poly_lb) - ca.mtimes(A, Um), ca.DM(self.poly_ub) - ca.mtimes(A, Um)
-        if len(self.z_rows):
-            rows = self.z_rows.tolist()
-            A = ca.vertcat(A, Jzm[rows, :])
-            lba = ca.vertcat(lba, ca.DM(self.z_lb) - zm[rows])
-            uba = ca.vertcat(uba, ca.DM(self.z_ub) - zm[rows])
-        sol = self.qp(h=H, g=g, a=A, lba=lba, uba=uba, lbx=-1.0 - Um, ubx=1.0 - Um)
-        self.gn_step = ca.Function("gn_step", [Um, Pm], [sol["x"], ca.sumsqr(rm)])
+    def _solve_ipopt(self, x0: np.ndarray, P: np.ndarray, warm: dict | None) -> tuple[dict, bool]:
+        args = {"p": np.concatenate([x0, P.T.reshape(-1)]), "lbx": self.lbw, "ubx": self.ubw, "lbg": self.lbg,
+                "ubg": self.ubg}
+        if warm is not None and "w" in warm:
+            args.update(x0=warm["w"], lam_x0=warm["lam_x"], lam_g0=warm["lam_g"])
+        else:
+            U = np.zeros((self.nu, self.N)) if warm is None else warm["U"]
+            X = np.asarray(self.rollout(x0, U, P[:, : self.N])).reshape(self.nx, self.N)
+            args["x0"] = self._pack(x0, X, U)
+        sol = self.solver(**args)
+        ok = bool(self.solver.stats().get("success", False))
+        out = {k: np.asarray(sol[k]).ravel() for k in ("x", "lam_x", "lam_g")}
+        stride = self.nx + self.nu
+        wv = out["x"]
+        U = np.stack([wv[k * stride + self.nx:(k + 1) * stride] for k in range(self.N)], axis=1)
+        X = np.stack([wv[(k + 1) * stride:(k + 1) * stride + self.nx] for k in range(self.N)], axis=1)
+        return {"X": X, "U": U, "w": wv, "lam_x": out["lam_x"], "lam_g": out["lam_g"]}, ok and bool(
+            np.all(np.isfinite(wv)))
 
-    def _solve_gauss_newton(self, p: np.ndarray, warm: dict[str, np.ndarray] | None) -> tuple[dict, bool, int]:
-        U = np.zeros(self.N * self.nu) if warm is None else warm["U"].copy()
-        cold = warm is None or self.config.solver == "gn"
-        iterations = self.config.max_iter if cold else self.config.rti_iterations
-        ok = True
-        it = 0
-        for it in range(iterations):  # noqa: B007 - the count is returned
-            step = self.gn_step(U, p)[0].full().ravel()
-            if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 2.0 + 1e-9:
-                ok = False  # an infeasible or failed QP returns no usable step
-                break
-            U = np.clip(U + step, -1.0, 1.0)
-            if np.max(np.abs(step)) < 1e-4:
-                break
-        return {"U": U}, ok, it + 1
+    def _pack(self, x0: np.ndarray, X: np.ndarray, U: np.ndarray) -> np.ndarray:
+        parts = [x0]
+        for k in range(self.N):
+            parts += [U[:, k], X[:, k]]
+        return np.concatenate(parts)
 
     # -- solving -------------------------------------------------------------------------------------------------
-    def solve(self, x_init: np.ndarray, refs: np.ndarray, dist: np.ndarray, u_prev: np.ndarray,
-              warm: dict[str, np.ndarray] | None) -> tuple[dict[str, np.ndarray], bool, float]:
-        """One solve; returns (solution, success flag, wall time in s). ``solution["U"]`` is the (N*3,) plan."""
-        p = np.concatenate([x_init, np.asarray(refs, dtype=float).reshape(-1), dist, u_prev])  # stage-major = vec
+    def parameters(self, refs: np.ndarray, theta: np.ndarray, dist: np.ndarray) -> np.ndarray:
+        """The (np, N + 1) stage parameters: reference rows, model parameters and disturbance estimates."""
+        refs = np.asarray(refs, dtype=float).reshape(self.N + 1, self.n_ref)
+        shared = np.concatenate([theta, dist])
+        return np.vstack([refs.T, np.repeat(shared[:, None], self.N + 1, axis=1)])
+
+    def solve(self, x0: np.ndarray, P: np.ndarray, warm: dict | None) -> tuple[dict, bool, float]:
+        """One solve from the augmented state ``x0``; returns (solution with ``U`` (3, N) and ``X``, ok, wall s)."""
         start = time.perf_counter()
         try:
-            if self.config.solver != "ipopt":
-                out, ok, _ = self._solve_gauss_newton(p, warm)
-                return out, ok, time.perf_counter() - start
-            args = {"p": p, "lbx": self.lbw, "ubx": self.ubw, "lbg": self.lbg, "ubg": self.ubg}
-            if warm is not None:
-                args.update(x0=warm["x"], lam_x0=warm["lam_x"], lam_g0=warm["lam_g"])
+            if self.config.solver == "ipopt":
+                sol, ok = self._solve_ipopt(x0, P, warm)
             else:
-                args["x0"] = self.initial_guess(x_init)
-            sol = self.solver(**args)
-            ok = bool(self.solver.stats().get("success", False))
+                sol, ok, _ = self._solve_gauss_newton(x0, P, warm)
         except RuntimeError as exc:  # a solver crash is reported as a failure; the caller falls back
             log.warning("MPC solver raised: %s", exc)
             return {}, False, time.perf_counter() - start
-        elapsed = time.perf_counter() - start
-        out = {k: np.asarray(sol[k]).ravel() for k in ("x", "lam_x", "lam_g")}
-        out["U"] = self.controls_ms(out["x"]).reshape(-1)
-        ok = ok and bool(np.all(np.isfinite(out["x"])))
-        return out, ok, elapsed
+        return sol, ok, time.perf_counter() - start
 
-    def initial_guess(self, x_init: np.ndarray, controls: np.ndarray | None = None) -> np.ndarray:
-        """A dynamically consistent guess: the model rolled out from ``x_init`` under ``controls`` (default 0)."""
-        controls = np.zeros((self.N, self.nu)) if controls is None else controls
-        w, x = [], np.asarray(x_init, dtype=float)
-        for k in range(self.N):
-            w += [x, controls[k]]
-            x = np.asarray(self.F(x, controls[k], np.zeros(2))).ravel()
-        w.append(x)
-        return np.concatenate(w)
-
-    def controls_ms(self, w: np.ndarray) -> np.ndarray:
-        """The (N, 3) control plan of a multiple-shooting solution vector."""
-        stride = self.nx + self.nu
-        return np.stack([w[k * stride + self.nx:(k + 1) * stride] for k in range(self.N)])
-
-    def shift(self, sol: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """The solution shifted by one stage (last stage repeated): the next warm start."""
-        U = sol["U"].reshape(self.N, self.nu)
-        out = {"U": np.concatenate([U[1:], U[-1:]]).reshape(-1)}
-        if "x" not in sol:
-            return out
-        stride, nx = self.nx + self.nu, self.nx
-        w = sol["x"]
-        shifted = np.concatenate([w[stride:], w[-stride:]])[: self.n_w]
-        shifted[-nx:] = w[-nx:]
-        lam_x = np.concatenate([sol["lam_x"][stride:], sol["lam_x"][-stride:]])[: self.n_w]
-        ng_stage = nx + self.n_thr
-        lg = sol["lam_g"]
-        out.update(x=shifted, lam_x=lam_x, lam_g=np.concatenate([lg[:nx], lg[nx + ng_stage:], lg[-ng_stage:]]))
+    def shift(self, sol: dict) -> dict:
+        """The solution shifted by one stage (last control repeated, last state predicted): the next warm start."""
+        X, U = sol["X"], sol["U"]
+        U_next = np.concatenate([U[:, 1:], U[:, -1:]], axis=1)
+        X_next = np.concatenate([X[:, 1:], X[:, -1:]], axis=1)
+        out = {"X": X_next, "U": U_next}
+        if "w" in sol:  # IPOPT: the shifted primal and dual vectors
+            stride, nx = self.nx + self.nu, self.nx
+            w = sol["w"]
+            shifted = np.concatenate([w[stride:], w[-stride:]])[: self.n_w]
+            shifted[-nx:] = w[-nx:]
+            lam_x = np.concatenate([sol["lam_x"][stride:], sol["lam_x"][-stride:]])[: self.n_w]
+            ng_stage = nx + self.n_thr
+            lg = sol["lam_g"]
+            out.update(w=shifted, lam_x=lam_x, lam_g=np.concatenate([lg[:nx], lg[nx + ng_stage:], lg[-ng_stage:]]))
         return out
 
 
-def compiled(function: ca.Function, flags: str = "-O1") -> ca.Function:
-    """``function`` compiled to C with gcc, cached on disk by a hash of its generated code.
+def _task_base() -> type:
+    from auv_env.tasks.base import Task
 
-    The first build of a problem takes seconds (the Gauss-Newton Jacobian is large); later builds of the same
-    problem load the cached library. Cache folder: ``$AUV_ENV_CACHE`` or ``~/.cache/auv_env/casadi``. Without a
-    working compiler the interpreted function is returned (with a warning).
+    return Task
+
+
+def compiled(functions: list[ca.Function], flags: str = "-O1") -> list[ca.Function]:
+    """``functions`` compiled to C with gcc into one library, cached on disk by a hash of the generated code.
+
+    Only the stage and terminal functions are compiled (small: seconds), never the horizon. Cache folder:
+    ``$AUV_ENV_CACHE`` or ``~/.cache/auv_env/casadi``. Without a working compiler the interpreted functions are
+    returned (with a warning): same results, slower.
     """
-    import hashlib
-    import os
-    import shutil
-    import subprocess
-    from pathlib import Path
-
     compiler = shutil.which("gcc") or shutil.which("cc")
     if compiler is None:
         log.warning("MPC: no C compiler found; using CasADi's virtual machine")
-        return function
-    generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False})
-    generator.add(function)
+        return functions
+    name = functions[0].name()
+    generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+    for function in functions:
+        generator.add(function)
     code = generator.dump()
     digest = hashlib.sha256((code + flags + ca.__version__).encode()).hexdigest()[:20]
     cache = Path(os.environ.get("AUV_ENV_CACHE", Path.home() / ".cache" / "auv_env" / "casadi"))
-    library = cache / f"{function.name()}_{digest}.so"
+    library = cache / f"{name}_{digest}.so"
     if not library.exists():
         cache.mkdir(parents=True, exist_ok=True)
-        source = cache / f"{function.name()}_{digest}_{os.getpid()}.c"
+        source = cache / f"{name}_{digest}_{os.getpid()}.c"
         partial = source.with_suffix(".so.part")
         source.write_text(code)
         try:
@@ -450,11 +606,125 @@ def compiled(function: ca.Function, flags: str = "-O1") -> ca.Function:
             os.replace(partial, library)  # atomic: parallel builds of the same problem do not clash
         except (subprocess.SubprocessError, OSError) as exc:
             log.warning("MPC: compiling the model failed (%s); using CasADi's virtual machine", exc)
-            return function
+            return functions
         finally:
             source.unlink(missing_ok=True)
             partial.unlink(missing_ok=True)
-    return ca.external(function.name(), str(library))
+    return [ca.external(f.name(), str(library)) for f in functions]
+
+
+class RecursiveLeastSquares:
+    """Online estimate of the 12 hydrodynamic coefficients from Eq. 3's equation errors (adaptive NMPC).
+
+    Regressors: :func:`equation_error_rows`, the identification module's form (``coefficients/identify.py``):
+    given mass, I_z, W and B, Eq. 3 is linear in the 12 coefficients. Between two control samples the acceleration
+    is the velocity difference over the step and every velocity term its trapezoidal mean over the step (second
+    order); the input is the delivered mean thrust of the step. Each equation is divided by its nominal inertia, so
+    the four rows have comparable noise.
+
+    Update: exponentially weighted RLS with forgetting ``lam`` (``P <- (P - K Phi P) / lam``), only when the step is
+    exciting: the regressor rows' norm must exceed ``min_excitation`` (a step at rest carries no information, and
+    forgetting without information winds the covariance up); the covariance trace is capped at its initial value.
+    Bounds: every coefficient keeps its physical sign (added-mass derivatives and damping <= 0, effective inertias >
+    10 % of the rigid-body value) and stays within a factor ``bound`` of the prior. :attr:`excited` tells whether the
+    estimate has seen enough: the smallest eigenvalue of the (normalised) information gathered since the start must
+    exceed ``min_information`` before the estimate replaces the prior in the model.
+    """
+
+    def __init__(self, prior: Any, lam: float = 0.995, bound: float = 3.0, min_excitation: float = 1e-3,
+                 min_information: float = 1e-2) -> None:
+        self.prior = prior
+        self.lam, self.bound = lam, bound
+        self.min_excitation, self.min_information = min_excitation, min_information
+        self.beta = np.array([float(getattr(prior, n)) for n in HYDRO_NAMES])
+        self.scale = np.maximum(np.abs(self.beta), 1e-2)  # estimate in units of the prior's magnitude
+        self.P = np.eye(len(HYDRO_NAMES)) * 10.0
+        self.trace0 = float(np.trace(self.P))
+        self.information = np.zeros((len(HYDRO_NAMES),) * 2)
+        self.updates = 0
+        self.row_scale = 1.0 / np.array(model_parameters(prior)[:4], dtype=float)
+
+    @property
+    def excited(self) -> bool:
+        """Whether the gathered information determines all 12 coefficients (see the class docstring)."""
+        return bool(np.linalg.eigvalsh(self.information).min() > self.min_information)
+
+    def update(self, prev: np.ndarray, now: np.ndarray, tau: np.ndarray, dt: float) -> bool:
+        """One step from state ``prev`` to ``now`` under the mean wrench ``tau``; returns whether it updated."""
+        A, y = equation_error_rows(prev, now, tau, dt, self.prior)
+        A = A * self.scale[None, :] * self.row_scale[:, None]
+        y = y * self.row_scale
+        if np.linalg.norm(A) < self.min_excitation or not (np.all(np.isfinite(A)) and np.all(np.isfinite(y))):
+            return False
+        z = self.beta / self.scale
+        S = self.lam * np.eye(len(y)) + A @ self.P @ A.T
+        K = np.linalg.solve(S, A @ self.P).T
+        z = z + K @ (y - A @ z)
+        self.P = (self.P - K @ A @ self.P) / self.lam
+        self.P = 0.5 * (self.P + self.P.T)
+        trace = float(np.trace(self.P))
+        if trace > self.trace0:
+            self.P *= self.trace0 / trace
+        self.information = self.lam * self.information + A.T @ A
+        self.beta = self._bounded(z * self.scale)
+        self.updates += 1
+        return True
+
+    def _bounded(self, beta: np.ndarray) -> np.ndarray:
+        prior = np.array([float(getattr(self.prior, n)) for n in HYDRO_NAMES])
+        lo = np.where(prior < 0, prior * self.bound, -self.bound * self.scale)
+        hi = np.where(prior < 0, prior / self.bound, 0.0)
+        beta = np.clip(beta, lo, hi)
+        # effective inertias stay above 10 % of the rigid-body value (m - X_udot > 0.1 m, ...)
+        m, iz = float(self.prior.mass), float(self.prior.I_z)
+        caps = np.array([0.9 * m, 0.9 * m, 0.9 * m, 0.9 * iz])
+        beta[:4] = np.minimum(beta[:4], caps)
+        return beta
+
+    def coefficients(self) -> Any:
+        """The current estimate as a coefficient set (the prior until :attr:`excited`)."""
+        if not self.excited:
+            return self.prior
+        return self.prior.with_values(**dict(zip(HYDRO_NAMES, self.beta.tolist())))
+
+    def theta(self) -> np.ndarray:
+        """The current estimate as the MPC's model parameters."""
+        return theta_of(self.coefficients())
+
+
+def equation_error_rows(prev: np.ndarray, now: np.ndarray, tau: np.ndarray, dt: float,
+                        vehicle: Any, sway_disturbance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 3's equation-error regressors over one step: ``A beta = y`` with ``beta`` the :data:`HYDRO_NAMES`.
+
+    The rows are surge, sway, heave and yaw in the identification module's form (``coefficients/identify.py``, no
+    current); accelerations are ``(now - prev) / dt`` and every velocity term the mean of its values at both ends.
+    ``tau`` is the mean wrench ``[tau_X, tau_Z, tau_N]`` over the step.
+    """
+    u0, v0, w0, r0 = prev[4:8]
+    u1, v1, w1, r1 = now[4:8]
+
+    def mean(fn: Any) -> float:
+        return 0.5 * (fn(u0, v0, w0, r0) + fn(u1, v1, w1, r1))
+
+    du, dv, dw, dr = (u1 - u0) / dt, (v1 - v0) / dt, (w1 - w0) / dt, (r1 - r0) / dt
+    u, v, w, r = mean(lambda u, v, w, r: u), mean(lambda u, v, w, r: v), mean(lambda u, v, w, r: w), \
+        mean(lambda u, v, w, r: r)
+    uu, vv = mean(lambda u, v, w, r: abs(u) * u), mean(lambda u, v, w, r: abs(v) * v)
+    ww, rr = mean(lambda u, v, w, r: abs(w) * w), mean(lambda u, v, w, r: abs(r) * r)
+    vr, ur, uv = mean(lambda u, v, w, r: v * r), mean(lambda u, v, w, r: u * r), mean(lambda u, v, w, r: u * v)
+    m, iz, net = vehicle.mass, vehicle.I_z, vehicle.weight - vehicle.buoyancy
+    col = {n: i for i, n in enumerate(HYDRO_NAMES)}
+    A = np.zeros((4, len(HYDRO_NAMES)))
+    for row, entries in enumerate((
+            {"X_udot": -du, "Y_vdot": vr, "X_u": -u, "X_uu": -uu},
+            {"Y_vdot": -dv, "X_udot": -ur, "Y_v": -v, "Y_vv": -vv},
+            {"Z_wdot": -dw, "Z_w": -w, "Z_ww": -ww},
+            {"N_rdot": -dr, "X_udot": uv, "Y_vdot": -uv, "N_r": -r, "N_rr": -rr})):
+        for name, value in entries.items():
+            A[row, col[name]] = value
+    y = np.array([tau[0] - m * du + m * vr, sway_disturbance - m * dv - m * ur, tau[1] + net - m * dw,
+                  tau[2] - iz * dr])
+    return A, y
 
 
 class MPCController(Controller):
@@ -462,23 +732,42 @@ class MPCController(Controller):
 
     Args:
         env: The env it drives (single, this package's vector env, or an SB3 DummyVecEnv of them).
-        config: An :class:`MPCConfig`; keyword arguments override its fields (``MPCController(env, solver="ipopt")``).
+        config: An :class:`MPCConfig`; keyword arguments override its fields (``MPCController(env, solver="ipopt")``,
+            ``MPCController(env, oracle=True)``).
     """
 
     def __init__(self, env: Any, config: MPCConfig | None = None, **overrides: Any) -> None:
         config = replace(config or MPCConfig(), **overrides)
         self.config = config
+        self.oracle = config.oracle
         self.stats: dict[str, Any] = {"solves": 0, "failures": 0, "late": 0, "fallback_plan": 0,
-                                      "fallback_safe": 0, "solve_times": []}
+                                      "fallback_safe": 0, "solve_times": [], "parameter_updates": 0}
         self._memory: dict[int, dict[str, Any]] = {}
-        super().__init__(env)
-        model = coefficient_sets.resolve(config.coefficients) if config.coefficients is not None else self.nominal
-        self.nmpc = NMPC(self.simulation, model, config)
+        self.nmpc: NMPC | None = None
+        super().__init__(env, oracle=config.oracle)
+        self.model = coefficient_sets.resolve(config.coefficients) if config.coefficients is not None else \
+            self.nominal
+        self.nmpc = NMPC(self.simulation, config)
+        self.theta = theta_of(self.model)
+        for i in range(self.num_envs):
+            self.reset_memory(i)
+
+    @property
+    def build_time(self) -> float:
+        """Seconds the problem took to build (generate, compile or load from the cache)."""
+        return self.nmpc.build_time
 
     def reset_memory(self, index: int) -> None:
-        """Drop warm start, plan and disturbance estimate of sub-environment ``index``."""
+        """Drop warm start, plan, progress, disturbance and coefficient estimates of sub-environment ``index``."""
+        if self.nmpc is None:
+            return  # the base class calls this before the problem exists; __init__ calls it again
+        theta = None if self.config.oracle else self.theta  # the oracle reads the plant's set at its first step
+        rls = None
+        if self.config.adaptive:
+            rls = RecursiveLeastSquares(self.model, lam=self.config.forgetting)
         self._memory[index] = {"warm": None, "plan": None, "plan_index": 0, "dist": np.zeros(2),
-                               "u_prev": np.zeros(3), "x_prev": None, "segment": 0}
+                               "u_prev": np.zeros(3), "x_prev": None, "progress": None, "theta": theta, "rls": rls,
+                               "tau_prev": None}
 
     def solve_time_summary(self) -> dict[str, float]:
         """Median, p90 and max solve time (s) so far."""
@@ -487,81 +776,96 @@ class MPCController(Controller):
             return {"median": math.nan, "p90": math.nan, "max": math.nan}
         return {"median": float(np.median(times)), "p90": float(np.quantile(times, 0.9)), "max": float(times.max())}
 
+    def set_coefficients(self, index: int, coeffs: Any) -> None:
+        """Replace sub-environment ``index``'s model coefficients (a parameter update: no recompilation)."""
+        self._memory[index]["theta"] = theta_of(coefficient_sets.resolve(coeffs))
+        self.stats["parameter_updates"] += 1
+
     # -- references ----------------------------------------------------------------------------------------
     def stage_references(self, index: int, view: PlantView, state: np.ndarray) -> np.ndarray:
-        """The task reference at each of the N + 1 prediction stages, shape (N + 1, n_ref)."""
-        nmpc, ref, N, dt = self.nmpc, view.reference(), self.nmpc.N, self.nmpc.dt
-        task = nmpc.task
-        if task == "waypoint":
-            return np.tile([ref["goal_x"], ref["goal_y"], ref["goal_z"]], (N + 1, 1))
-        if task == "station_keeping":
-            psi_t = state[3] + wrap_angle(ref["target_psi"] - state[3])
-            return np.tile([ref["target_x"], ref["target_y"], ref["target_z"], psi_t], (N + 1, 1))
-        if task == "depth_heading":
-            t0 = view.time()
-            rows, psi_prev = [], state[3]
-            for k in range(N + 1):
-                z_r, psi_r, u_r = self.simulation.task.references(FLOAT_OPS, ref, t0 + k * dt)
-                psi_prev = psi_prev + wrap_angle(psi_r - psi_prev)  # unwrap next to the vehicle's heading
-                rows.append((z_r, psi_prev, u_r))
-            return np.array(rows)
-        return self._path_references(index, ref, state)
-
-    def _path_references(self, index: int, ref: dict, state: np.ndarray) -> np.ndarray:
-        w = self.nmpc.weights
-        wx, wy, wz = (np.asarray(ref[k]) for k in ("wx", "wy", "wz"))
-        lengths = np.hypot(np.diff(wx), np.diff(wy))
-        cum = np.concatenate([[0.0], np.cumsum(lengths)])
-        mem = self._memory[index]
-        k = mem["segment"]
-        while True:  # own segment bookkeeping, the same rule as the task's: advance past the segment's end
-            tx, ty = wx[k + 1] - wx[k], wy[k + 1] - wy[k]
-            along = ((state[0] - wx[k]) * tx + (state[1] - wy[k]) * ty) / lengths[k]
-            if along >= lengths[k] and k < len(lengths) - 1:
-                k += 1
-                continue
-            break
-        mem["segment"] = k
-        s0 = cum[k] + min(max(along, 0.0), lengths[k]) + w["lead"]
-        s = s0 + w["cruise_speed"] * self.nmpc.dt * np.arange(self.nmpc.N + 1)
-        s = np.clip(s, 0.0, cum[-1] + 10.0)
-        seg = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(lengths) - 1)
-        frac = (s - cum[seg]) / lengths[seg]
-        x = wx[seg] + frac * (wx[seg + 1] - wx[seg])
-        y = wy[seg] + frac * (wy[seg + 1] - wy[seg])
-        z = wz[seg] + np.clip(frac, 0, 1) * (wz[seg + 1] - wz[seg])
-        course = np.arctan2(wy[seg + 1] - wy[seg], wx[seg + 1] - wx[seg])
-        course = state[3] + np.array([wrap_angle(c - state[3]) for c in course])
-        return np.column_stack([x, y, z, course])
+        """The task's control reference at each of the N + 1 prediction stages, shape (N + 1, n_ref)."""
+        mem, task, ref = self._memory[index], self.simulation.task, view.reference()
+        if mem["progress"] is None:
+            mem["progress"] = dict(task.init_progress(ref, state))
+        rows = task.control_reference(FLOAT_OPS, ref, mem["progress"], state.tolist(), view.time(), self.nmpc.N,
+                                      self.nmpc.dt, self.nmpc.weights)
+        return np.asarray(rows, dtype=float)
 
     # -- control ------------------------------------------------------------------------------------------
-    def _augmented_state(self, view: PlantView, state: np.ndarray) -> np.ndarray:
-        return np.concatenate([state, view.thruster_forces()]) if self.nmpc.lag else state.copy()
+    def augmented_state(self, index: int, view: PlantView, state: np.ndarray) -> np.ndarray:
+        """The OCP state: navigation state, thrust per thruster (with lag) and the previous control."""
+        parts = [state]
+        if self.nmpc.lag:
+            parts.append(np.asarray(view.thruster_forces(), dtype=float))
+        parts.append(self._memory[index]["u_prev"])
+        return np.concatenate(parts)
+
+    def _pending_controls(self, view: PlantView) -> np.ndarray:
+        """Already-sent actions not yet applied (known delay), as the model's normalised wrenches (k, 3)."""
+        pending = getattr(view, "pending_actions", None)
+        if pending is None:
+            return np.zeros((0, 3))
+        actions = np.asarray(pending(), dtype=float).reshape(-1, self.simulation.action_dim)
+        if self.simulation.action_mode == "wrench":
+            return actions
+        env_model = self.simulation.thruster_model
+        tau = [env_model.wrench(FLOAT_OPS, env_model.commanded_forces(FLOAT_OPS, a.tolist())[0]) for a in actions]
+        return np.asarray(tau, dtype=float).reshape(-1, 3) / self.simulation.layout.wrench_limits[0][None, :]
+
+    def _adapt(self, mem: dict, state: np.ndarray) -> None:
+        rls: RecursiveLeastSquares = mem["rls"]
+        if mem["x_prev"] is None or mem["tau_prev"] is None:
+            return
+        if rls.update(mem["x_prev"][:8], state, mem["tau_prev"], self.nmpc.dt):
+            theta = rls.theta()
+            if not np.array_equal(theta, mem["theta"]):
+                mem["theta"] = theta
+                self.stats["parameter_updates"] += 1
+
+    def _mean_wrench(self, x_aug: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The mean delivered wrench over a step from ``x_aug`` under control ``u`` (for the estimator)."""
+        tm = self.nmpc.thrusters
+        commanded, _ = tm.commanded_forces(FLOAT_OPS, u.tolist())
+        forces = x_aug[8: 8 + self.nmpc.n_thr].tolist() if self.nmpc.lag else commanded
+        return np.asarray(tm.wrench(FLOAT_OPS, tm.respond(FLOAT_OPS, forces, commanded)[0]), dtype=float)
 
     def wrench(self, index: int, view: PlantView) -> np.ndarray:
         """Solve the OCP from the current state; return the first planned wrench (or a fallback)."""
-        mem = self._memory[index]
-        state = view.state()
-        x_aug = self._augmented_state(view, state)
+        nmpc, mem = self.nmpc, self._memory[index]
+        if mem["theta"] is None:  # oracle: this episode's plant, as parameters (no recompilation)
+            mem["theta"] = theta_of(view.coefficients())
+            self.stats["parameter_updates"] += 1
+        state = np.asarray(view.state(), dtype=float)
+        if mem["rls"] is not None:
+            self._adapt(mem, state)
+        x_aug = self.augmented_state(index, view, state)
         if self.config.offset_free and mem["x_prev"] is not None:
-            predicted = np.asarray(self.nmpc.F(mem["x_prev"], mem["u_prev"], mem["dist"])).ravel()
+            p = nmpc.parameters(np.zeros((nmpc.N + 1, nmpc.n_ref)), mem["theta"], mem["dist"])[:, 0]
+            predicted = np.asarray(nmpc.F(mem["x_prev"], mem["u_prev"], p)).ravel()
             innovation = state[4:6] - predicted[4:6]
-            gain, dt, c = self.config.estimator_gain, self.nmpc.dt, self.nmpc.model
-            mem["dist"] = np.clip(mem["dist"] + gain * np.array([c.m11, c.m22]) * innovation / dt, -20.0, 20.0)
+            m = model_parameters(ModelParameters(*mem["theta"]))
+            gain, dt = self.config.estimator_gain, nmpc.dt
+            mem["dist"] = np.clip(mem["dist"] + gain * np.array([m.m11, m.m22]) * innovation / dt, -20.0, 20.0)
         refs = self.stage_references(index, view, state)
-        sol, ok, elapsed = self.nmpc.solve(x_aug, refs, mem["dist"], mem["u_prev"], mem["warm"])
+        P = nmpc.parameters(refs, mem["theta"], mem["dist"])
+        x0 = x_aug
+        pending = self._pending_controls(view) if self.config.delay_compensation else np.zeros((0, 3))
+        for a in pending:  # known delay: predict through what is already on its way
+            x0 = np.asarray(nmpc.F(x0, a, P[:, 0])).ravel()
+        sol, ok, elapsed = nmpc.solve(x0, P, mem["warm"])
         self.stats["solves"] += 1
         self.stats["solve_times"].append(elapsed)
         late = self.config.max_solve_time is not None and elapsed > self.config.max_solve_time
         if ok and not late:
-            plan = sol["U"].reshape(self.nmpc.N, 3)
+            plan = sol["U"].T
             mem["plan"], mem["plan_index"] = plan, 0
-            mem["warm"] = self.nmpc.shift(sol)
+            mem["warm"] = nmpc.shift(sol)
             u = plan[0]
         else:
             self.stats["failures" if not ok else "late"] += 1
             # keep a warm start: the failed iterate when it is finite, else none (a fresh rollout next time)
-            mem["warm"] = self.nmpc.shift(sol) if "U" in sol and np.all(np.isfinite(sol["U"])) else None
+            finite = "U" in sol and np.all(np.isfinite(sol["U"])) and np.all(np.isfinite(sol["X"]))
+            mem["warm"] = nmpc.shift(sol) if finite else None
             if mem["plan"] is not None and mem["plan_index"] + 1 < len(mem["plan"]):
                 mem["plan_index"] += 1
                 u = mem["plan"][mem["plan_index"]]
@@ -569,11 +873,13 @@ class MPCController(Controller):
                 log.warning("MPC solve %s (%.1f ms): using the shifted previous plan",
                             "failed" if not ok else "late", elapsed * 1e3)
             else:
-                c = self.nmpc.model
-                u = np.array([0.0, (c.buoyancy - c.weight) / float(self.simulation.layout.wrench_limits[0][1]), 0.0])
+                c = ModelParameters(*mem["theta"])
+                u = np.array([0.0, -c.net_weight / float(self.simulation.layout.wrench_limits[0][1]), 0.0])
                 self.stats["fallback_safe"] += 1
                 log.warning("MPC solve %s and no plan left: safe action", "failed" if not ok else "late")
         u = np.clip(u, -1.0, 1.0)
+        mem["tau_prev"] = self._mean_wrench(x_aug, u) if mem["rls"] is not None else None
         mem["u_prev"] = u
         mem["x_prev"] = x_aug
-        return u * self.simulation.layout.wrench_limits[0]  # the model's scaling of the normalised wrench
+        pos, neg = self.simulation.layout.wrench_limits
+        return np.where(u >= 0, u * pos, u * neg)  # the thruster model's scaling: the env gets the action u back

@@ -1,11 +1,17 @@
-"""NMPC solve-time distribution per solver route against plain IPOPT, at several horizons, same closed loops.
+"""NMPC solve time and closed-loop quality per route, against warm-started IPOPT and do-mpc, on the same closed loops.
 
-For each horizon N and route, the controller runs the same seeded episodes (Waypoint, DepthHeading limited to
-300 steps); reported: median / p90 / max solve time, success rate, and the closed-loop cost (the MPC's own
-stage cost summed over the realised trajectory), all measured in this run. The first build of each problem
-compiles the model (cached on disk); build time is not counted.
+For each task (Waypoint, PathFollowing, DepthHeading, StationKeeping; episodes limited to ``--steps`` steps), each
+horizon N and each route, the controller runs the same seeded episodes through ``agents.evaluate.run_episodes``
+(episode i on seed ``--seed + i``). Routes: ``rti`` with HPIPM (sparse OCP-structured QP) and with DAQP (condensed
+QP), ``ipopt`` (the multiple-shooting NLP, warm-started; the reference) and ``do-mpc`` (the same OCP - model, horizon,
+cost, constraints - built with do-mpc and solved by its default IPOPT, warm-started by do-mpc). Reported: first
+build time, median / p90 solve time, success rate, closed-loop cost (the task's stage cost, the MPC's own, summed over
+the realised trajectory), all measured in this run, plus speed-up and cost relative to IPOPT.
 
-    python benchmarks/mpc_speed.py [--horizons 10 20 40] [--solvers rti ipopt] [--episodes 6] [--json out.json]
+    python benchmarks/mpc_speed.py [--horizons 20 40] [--routes rti-hpipm rti-daqp ipopt do-mpc] [--episodes 5]
+        [--tasks Waypoint PathFollowing DepthHeading StationKeeping] [--steps 300] [--json out.json]
+
+do-mpc is optional (``pip install -e ".[bench]"``); without it that route is skipped with a note.
 """
 
 from __future__ import annotations
@@ -13,70 +19,192 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
+import time
+import warnings
+from typing import Any
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
+import casadi as ca
 import numpy as np
 
 import auv_env
+from agents.base import Controller, PlantView
+from agents.evaluate import run_episodes
 from agents.mpc import MPCController
 
-TASKS = {"auv_env/Waypoint-v0": 300, "auv_env/DepthHeading-v0": 300}
+TASKS = ("Waypoint", "PathFollowing", "DepthHeading", "StationKeeping")
+ROUTES = {"rti-hpipm": {"solver": "rti", "qp_solver": "hpipm"}, "rti-daqp": {"solver": "rti", "qp_solver": "daqp"},
+          "ipopt": {"solver": "ipopt"}, "do-mpc": None}
 
 
-def closed_loop(env_id: str, steps: int, horizon: int, solver: str, episodes: int) -> dict:
-    """Run the episodes; return timing, success and closed-loop cost."""
-    env = auv_env.make(env_id, max_episode_steps=steps)
-    mpc = MPCController(env, solver=solver, horizon=horizon)
-    stage_cost = mpc.nmpc.stage_cost_function()
-    costs, successes = [], []
-    for seed in range(episodes):
-        obs, _ = env.reset(seed=1000 + seed)
-        total, start = 0.0, True
-        while True:
-            state = env.unwrapped.state
-            action, _ = mpc.predict(obs, episode_start=np.array([start]))
-            start = False
-            refs = mpc.stage_references(0, mpc.views[0], state)
-            u = mpc._memory[0]["u_prev"]
-            total += float(stage_cost(mpc._augmented_state(mpc.views[0], state), u, refs[0]))
-            obs, _, terminated, truncated, info = env.step(action)
-            if terminated or truncated:
-                break
-        costs.append(total)
-        successes.append(bool(info["episode_metrics"]["success"]))
-    times = mpc.solve_time_summary()
-    return {"median_ms": times["median"] * 1e3, "p90_ms": times["p90"] * 1e3, "max_ms": times["max"] * 1e3,
-            "success": float(np.mean(successes)), "cost": float(np.mean(costs)),
-            "failures": mpc.stats["failures"], "solves": mpc.stats["solves"]}
+class DoMPCController(Controller):
+    """The same OCP with do-mpc: the MPC's own model step, residuals and constraints, as a do-mpc discrete model."""
+
+    def __init__(self, env: Any, horizon: int) -> None:
+        import do_mpc
+
+        self.stats: dict[str, Any] = {"solves": 0, "failures": 0, "solve_times": []}
+        self.template = MPCController(env, horizon=horizon, solver="ipopt")  # the problem definition, not solved
+        nmpc = self.template.nmpc
+        self.nmpc = nmpc
+        model = do_mpc.model.Model("discrete", "SX")
+        x = model.set_variable("_x", "x", shape=(nmpc.nx, 1))
+        u = model.set_variable("_u", "u", shape=(nmpc.nu, 1))
+        p = model.set_variable("_tvp", "p", shape=(nmpc.np, 1))
+        model.set_rhs("x", nmpc.F_sx(x, u, p))
+        model.setup()
+        mpc = do_mpc.controller.MPC(model)
+        mpc.set_param(n_horizon=horizon, t_step=nmpc.dt, store_full_solution=False,
+                      nlpsol_opts={"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": 0,
+                                   "ipopt.max_iter": 100, "ipopt.tol": 1e-6})
+        mpc.set_objective(lterm=ca.sumsqr(nmpc.R_sx(x, u, p)), mterm=ca.sumsqr(nmpc.RT_sx(x, p)))
+        mpc.bounds["lower", "_u", "u"] = -np.ones(nmpc.nu)
+        mpc.bounds["upper", "_u", "u"] = np.ones(nmpc.nu)
+        for i in range(nmpc.nx):
+            if np.isfinite(nmpc.x_lb[i]):
+                mpc.bounds["lower", "_x", "x"][i] = nmpc.x_lb[i]
+            if np.isfinite(nmpc.x_ub[i]):
+                mpc.bounds["upper", "_x", "x"][i] = nmpc.x_ub[i]
+        thrust = ca.mtimes(ca.DM(nmpc.D), u)
+        mpc.set_nl_cons("thrust_max", thrust - ca.DM(nmpc.f_max), ub=0.0)
+        mpc.set_nl_cons("thrust_min", ca.DM(nmpc.f_min) - thrust, ub=0.0)
+        self._P = np.zeros((nmpc.np, horizon + 1))
+        tvp = mpc.get_tvp_template()
+
+        def tvp_fun(t_now: float) -> Any:
+            for k in range(horizon + 1):
+                tvp["_tvp", k, "p"] = self._P[:, k]
+            return tvp
+
+        mpc.set_tvp_fun(tvp_fun)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            mpc.setup()
+        self.mpc = mpc
+        super().__init__(env)
+
+    def reset_memory(self, index: int) -> None:
+        """A new episode: fresh progress, previous control and warm start."""
+        self.template.reset_memory(index)
+        if hasattr(self, "mpc"):
+            self.mpc.reset_history()
+            self._first = True
+
+    def wrench(self, index: int, view: PlantView) -> np.ndarray:
+        """One do-mpc step from the augmented state."""
+        tmpl, nmpc = self.template, self.nmpc
+        mem = tmpl._memory[index]
+        state = np.asarray(view.state(), dtype=float)
+        x0 = tmpl.augmented_state(index, view, state)
+        self._P = nmpc.parameters(tmpl.stage_references(index, view, state), mem["theta"], mem["dist"])
+        if self._first:
+            self.mpc.x0 = x0
+            self.mpc.set_initial_guess()
+            self._first = False
+        start = time.perf_counter()
+        u = np.asarray(self.mpc.make_step(x0)).ravel()
+        self.stats["solve_times"].append(time.perf_counter() - start)
+        self.stats["solves"] += 1
+        if not self.mpc.solver_stats.get("success", False):
+            self.stats["failures"] += 1
+        u = np.clip(u, -1.0, 1.0)
+        mem["u_prev"] = u
+        pos, neg = self.simulation.layout.wrench_limits
+        return np.where(u >= 0, u * pos, u * neg)
 
 
-def main() -> None:
+class CostRecorder:
+    """Wraps a controller: the same ``predict``, plus the closed-loop cost of what it applied (the task's stage cost
+    on the true state, the applied control and the reference of the current stage)."""
+
+    def __init__(self, controller: Any, scorer: MPCController) -> None:
+        self.controller, self.scorer = controller, scorer
+        self.costs: list[float] = []
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        """The wrapped controller's counters (run_episodes reads solve times from them)."""
+        return self.controller.stats
+
+    def predict(self, observation: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        """The wrapped controller's action; accumulates the stage cost."""
+        view = self.scorer.views[0]
+        if episode_start is not None and bool(np.atleast_1d(episode_start)[0]):
+            self.costs.append(0.0)
+            self.scorer.reset_memory(0)
+        mem = self.scorer._memory[0]
+        truth = np.asarray(view._env.state, dtype=float)  # analysis only: the cost is scored on the truth
+        x_aug = self.scorer.augmented_state(0, view, truth)
+        refs = self.scorer.stage_references(0, view, truth)
+        action, state = self.controller.predict(observation, state, episode_start, deterministic)
+        u = np.asarray(action, dtype=float).ravel()[:3]
+        p = self.scorer.nmpc.parameters(refs, self.scorer.theta, np.zeros(2))
+        self.costs[-1] += self.scorer.nmpc.stage_cost(x_aug, u, p[:, 0])
+        mem["u_prev"] = u
+        return action, state
+
+
+def closed_loop(task: str, steps: int, horizon: int, route: str, episodes: int, seed: int) -> dict[str, Any]:
+    """Run the episodes of one task / horizon / route; timing, success and closed-loop cost."""
+    env = auv_env.make(f"auv_env/{task}-v0", max_episode_steps=steps)
+    start = time.perf_counter()
+    controller = DoMPCController(env, horizon) if route == "do-mpc" else MPCController(
+        env, horizon=horizon, **ROUTES[route])
+    build = time.perf_counter() - start
+    scorer = MPCController(env, horizon=horizon, solver="ipopt")  # cost functions only (never solved)
+    recorder = CostRecorder(controller, scorer)
+    result = run_episodes(recorder, env, episodes, seed)
+    times = np.concatenate([np.asarray(t, dtype=float) for t in result["solve_times"]])
+    rows = result["rows"]
+    return {"build_s": build, "median_ms": float(np.median(times)) * 1e3,
+            "p90_ms": float(np.quantile(times, 0.9)) * 1e3, "max_ms": float(times.max()) * 1e3,
+            "success": float(np.mean([r["success"] for r in rows])), "cost": float(np.mean(recorder.costs)),
+            "failures": int(controller.stats["failures"]), "solves": int(controller.stats["solves"])}
+
+
+def main(argv: list[str] | None = None) -> int:
     """Run and print the table."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--horizons", type=int, nargs="+", default=[10, 20, 40])
-    parser.add_argument("--solvers", nargs="+", default=["rti", "ipopt"])
-    parser.add_argument("--episodes", type=int, default=6)
+    parser.add_argument("--horizons", type=int, nargs="+", default=[20, 40])
+    parser.add_argument("--routes", nargs="+", default=list(ROUTES), choices=list(ROUTES))
+    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
+    parser.add_argument("--episodes", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=300)
+    parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--json")
-    args = parser.parse_args()
-    results: dict = {}
-    print("| task | N | solver | median ms | p90 ms | max ms | success | closed-loop cost | vs IPOPT time "
-          "| vs IPOPT cost |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for env_id, steps in TASKS.items():
+    args = parser.parse_args(argv)
+    if args.episodes < 1 or args.steps < 1 or min(args.horizons) < 1:
+        print("error: --episodes, --steps and --horizons must be positive", file=sys.stderr)
+        return 2
+    routes = list(args.routes)
+    if "do-mpc" in routes:
+        try:
+            import do_mpc  # noqa: F401
+        except ImportError:
+            print("note: do-mpc is not installed (pip install -e '.[bench]'); skipping that route", file=sys.stderr)
+            routes.remove("do-mpc")
+    results: dict[str, Any] = {}
+    print("| task | N | route | build s | median ms | p90 ms | success | closed-loop cost | vs IPOPT time "
+          "| vs IPOPT cost | failures |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for task in args.tasks:
         for horizon in args.horizons:
-            row = {s: closed_loop(env_id, steps, horizon, s, args.episodes) for s in args.solvers}
-            results[f"{env_id} N={horizon}"] = row
+            row = {r: closed_loop(task, args.steps, horizon, r, args.episodes, args.seed) for r in routes}
+            results[f"{task} N={horizon}"] = row
             ref = row.get("ipopt")
-            for solver, r in row.items():
+            for route, r in row.items():
                 speed = f"{ref['median_ms'] / r['median_ms']:.1f}x faster" if ref else "-"
                 cost = f"{(r['cost'] / ref['cost'] - 1) * 100:+.1f} %" if ref else "-"
-                print(f"| {env_id.split('/')[1]} | {horizon} | {solver} | {r['median_ms']:.2f} | {r['p90_ms']:.2f} | "
-                      f"{r['max_ms']:.1f} | {r['success']:.0%} | {r['cost']:.0f} | {speed} | {cost} |", flush=True)
+                print(f"| {task} | {horizon} | {route} | {r['build_s']:.1f} | {r['median_ms']:.2f} | {r['p90_ms']:.2f} "
+                      f"| {r['success']:.0%} | {r['cost']:.0f} | {speed} | {cost} | {r['failures']}/{r['solves']} |",
+                      flush=True)
     if args.json:
-        with open(args.json, "w") as handle:
+        with open(args.json, "w", encoding="utf-8") as handle:
             json.dump(results, handle, indent=2)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -21,6 +21,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from auv_env.ops import wrap_angle
 from auv_env.validation import check_positive, check_range  # noqa: F401 - re-exported for the tasks
 
 
@@ -89,6 +90,33 @@ class Task:
         """The task's parameters as a plain dict."""
         return {k: v for k, v in vars(self).items() if not k.startswith("_")}
 
+    # -- control-relevant definition (model-predictive controllers) -------------------------------------------
+    #: Default weights of the task's control cost (see :meth:`control_residuals`); ``None``: the task defines no
+    #: control cost, and a model-predictive controller refuses it at construction.
+    control_weights: Mapping[str, float] | None = None
+    #: Names of the entries of one stage of the control reference (see :meth:`control_reference`).
+    control_reference_names: tuple[str, ...] = ()
+
+    def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
+                          t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
+        """The control reference at the ``horizon + 1`` prediction stages ``t, t + dt, ...`` (one vehicle).
+
+        ``progress`` is the controller's own progress along the task (start it with :meth:`init_progress`); it is
+        updated in place with the same rules as :meth:`evaluate`. Angles come unwrapped next to ``state``'s heading.
+        Returns ``horizon + 1`` rows of ``len(control_reference_names)`` entries.
+        """
+        raise NotImplementedError(f"task {self.name!r} defines no control reference")
+
+    def control_residuals(self, ops: Any, x: Sequence[Any], u: Sequence[Any], ref_k: Sequence[Any],
+                          weights: Mapping[str, float]) -> list[Any]:
+        """Weighted residuals of one prediction stage: the task's stage cost is their sum of squares.
+
+        ``x`` is the state ``[x, y, z, psi, u, v, w, r]`` (components), ``u`` the normalised wrench and ``ref_k``
+        one row of :meth:`control_reference`. Written on backend ops (CasADi for the MPC's model, floats to score
+        a closed loop), so the controller's cost and its evaluation are the same code.
+        """
+        raise NotImplementedError(f"task {self.name!r} defines no control residuals")
+
 
 def false_like(ops: Any, like: Any) -> Any:
     """``False`` as a Python bool or an array of the shape of ``like`` (for tasks with no such event)."""
@@ -99,3 +127,21 @@ def body_frame_error(ops: Any, dx: Any, dy: Any, psi: Any) -> tuple[Any, Any]:
     """An NED horizontal vector (dx, dy) expressed in the body frame of heading ``psi``."""
     c, s = ops.cos(psi), ops.sin(psi)
     return c * dx + s * dy, c * dy - s * dx
+
+
+def heading_residuals(ops: Any, error: Any, weight: float) -> list[Any]:
+    """``(1 - cos e, sin e)`` times ``weight``: squares sum to ``2 weight^2 (1 - cos e)``, smooth and periodic."""
+    return [weight * (1.0 - ops.cos(error)), weight * ops.sin(error)]
+
+
+def soft_position_scale(ops: Any, squared_distance: Any, weight: float, huber: float) -> Any:
+    """Scale of position residuals: ``weight / (1 + q / huber^2)^(1/4)``, ``q`` the squared distance.
+
+    The cost then grows linearly beyond ``huber`` m, so a distant goal does not swamp the other terms.
+    """
+    return weight / ops.sqrt(ops.sqrt(1.0 + squared_distance / (huber * huber)))
+
+
+def unwrap_near(angle: float, near: float) -> float:
+    """``angle`` shifted by a multiple of 2 pi to lie within pi of ``near``."""
+    return near + wrap_angle(angle - near)

@@ -4,12 +4,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from auv_env.ops import wrap_angle
-from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range, false_like
+from auv_env.tasks.base import (
+    ObservationSpec,
+    Task,
+    TaskStep,
+    check_positive,
+    check_range,
+    false_like,
+    heading_residuals,
+    unwrap_near,
+)
 
 _CLIP = 5.0
 
@@ -134,3 +144,25 @@ class DepthHeadingTask(Task):
         """Success: no failure and RMS depth and heading errors under the thresholds."""
         return (failed == False) & (rms_errors["depth"] < self.success_rms_depth) & (  # noqa: E712
             rms_errors["heading"] < self.success_rms_heading)
+
+    # -- control-relevant definition ----------------------------------------------------------------------------
+    #: Residual weights (squared in the cost).
+    control_weights = MappingProxyType({"depth": 4.0, "heading": 40.0, "speed": 60.0, "yaw_rate": 1.0})
+    control_reference_names = ("z_ref", "psi_ref", "u_ref")
+
+    def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
+                          t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
+        """The scheduled references at the prediction times (known in advance), heading unwrapped stage by stage."""
+        rows, psi_prev = [], state[3]
+        for k in range(horizon + 1):
+            z_r, psi_r, u_r = self.references(ops, ref, t + k * dt)
+            psi_prev = unwrap_near(psi_r, psi_prev)
+            rows.append([z_r, psi_prev, u_r])
+        return rows
+
+    def control_residuals(self, ops: Any, x: Sequence[Any], u: Sequence[Any], ref_k: Sequence[Any],
+                          weights: Mapping[str, float]) -> list[Any]:
+        """Depth, heading, surge speed and yaw rate."""
+        w = {k: math.sqrt(v) for k, v in weights.items()}
+        return [w["depth"] * (x[2] - ref_k[0]), *heading_residuals(ops, x[3] - ref_k[1], w["heading"]),
+                w["speed"] * (x[4] - ref_k[2]), w["yaw_rate"] * x[7]]

@@ -4,12 +4,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from auv_env.ops import wrap_angle
-from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range
+from auv_env.tasks.base import (
+    ObservationSpec,
+    Task,
+    TaskStep,
+    check_positive,
+    check_range,
+    heading_residuals,
+    unwrap_near,
+)
 
 _CLIP = 5.0
 PATH_KINDS = ("random", "lawnmower")
@@ -174,3 +183,64 @@ class PathFollowingTask(Task):
             errors=(cross, vertical),
             progress={"segment": new_segment, "arc": arc},
         )
+
+    # -- path geometry for controllers (floats, one vehicle) -----------------------------------------------------
+    def locate(self, ref: Mapping[str, Any], segment: int, x: float, y: float) -> tuple[int, float, float]:
+        """Active segment, along-track and cross-track position (m) of ``(x, y)``, starting from ``segment``.
+
+        The segment advances past its end exactly as in :meth:`evaluate` (using the per-episode ``seg_length`` and
+        ``seg_course`` tables), so a controller's bookkeeping matches the env's.
+        """
+        last = self.n_waypoints - 2
+        while True:
+            course = ref["seg_course"][segment]
+            tx, ty = math.cos(course), math.sin(course)
+            rx, ry = x - ref["wx"][segment], y - ref["wy"][segment]
+            along = rx * tx + ry * ty
+            if along >= ref["seg_length"][segment] and segment < last:
+                segment += 1
+                continue
+            return segment, along, ry * tx - rx * ty
+
+    # -- control-relevant definition ----------------------------------------------------------------------------
+    #: cross_track/along_track/depth/course/speed/yaw_rate: residual weights (squared in the cost) on the position
+    #: across and along the path relative to a reference point moving along it, the depth, the course and the surge
+    #: speed; cruise_speed (m/s): the reference point's speed and the speed reference; lead (m): the point's lead.
+    control_weights = MappingProxyType({"cross_track": 4.0, "along_track": 1.0, "depth": 2.0, "course": 10.0,
+                                        "speed": 5.0, "yaw_rate": 2.0, "cruise_speed": 0.9, "lead": 1.0})
+    control_reference_names = ("x_ref", "y_ref", "z_ref", "course")
+
+    def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
+                          t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
+        """A point moving along the path at ``cruise_speed`` from ``lead`` m ahead of the vehicle's projection.
+
+        Beyond a segment's end the point continues on the next segment (past the path's end: straight on), its
+        course is the segment's, unwrapped next to the vehicle's heading.
+        """
+        k, along, _ = self.locate(ref, int(progress.get("segment", 0)), state[0], state[1])
+        progress["segment"] = k
+        cum, lengths, courses = ref["cum"], ref["seg_length"], ref["seg_course"]
+        last = self.n_waypoints - 2
+        s0 = cum[k] + min(max(along, 0.0), lengths[k]) + weights["lead"]
+        rows = []
+        for i in range(horizon + 1):
+            s = min(max(s0 + weights["cruise_speed"] * dt * i, 0.0), cum[last + 1] + 10.0)
+            seg = k
+            while seg < last and s >= cum[seg + 1]:
+                seg += 1
+            frac = (s - cum[seg]) / lengths[seg]
+            c = courses[seg]
+            z = ref["wz"][seg] + min(max(frac, 0.0), 1.0) * (ref["wz"][seg + 1] - ref["wz"][seg])
+            rows.append([ref["wx"][seg] + (s - cum[seg]) * math.cos(c), ref["wy"][seg] + (s - cum[seg]) * math.sin(c),
+                         z, unwrap_near(c, state[3])])
+        return rows
+
+    def control_residuals(self, ops: Any, x: Sequence[Any], u: Sequence[Any], ref_k: Sequence[Any],
+                          weights: Mapping[str, float]) -> list[Any]:
+        """Cross- and along-track offset from the reference point, depth, course, surge speed and yaw rate."""
+        w = {k: math.sqrt(v) for k, v in weights.items()}
+        c, s = ops.cos(ref_k[3]), ops.sin(ref_k[3])
+        dx, dy = x[0] - ref_k[0], x[1] - ref_k[1]
+        return [w["cross_track"] * (dy * c - dx * s), w["along_track"] * (dx * c + dy * s),
+                w["depth"] * (x[2] - ref_k[2]), *heading_residuals(ops, x[3] - ref_k[3], w["course"]),
+                w["speed"] * (x[4] - weights["cruise_speed"]), w["yaw_rate"] * x[7]]

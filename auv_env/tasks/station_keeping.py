@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,9 @@ from auv_env.tasks.base import (
     check_positive,
     check_range,
     false_like,
+    heading_residuals,
+    soft_position_scale,
+    unwrap_near,
 )
 
 _CLIP = 5.0
@@ -132,3 +136,24 @@ class StationKeepingTask(Task):
         """Success: no failure, an RMS distance below ``success_rms_distance`` (and the hold, if configured)."""
         ok = (failed == False) & (rms_errors["distance"] < self.success_rms_distance)  # noqa: E712
         return ok if self.success_radius is None else ok & reached
+
+    # -- control-relevant definition ----------------------------------------------------------------------------
+    #: Residual weights (squared in the cost); huber: distance (m) beyond which position costs grow linearly.
+    control_weights = MappingProxyType({"position": 4.0, "depth": 4.0, "heading": 2.0, "velocity": 4.0,
+                                        "yaw_rate": 2.0, "huber": 3.0})
+    control_reference_names = ("target_x", "target_y", "target_z", "target_psi")
+
+    def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
+                          t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
+        """The target pose at every stage, its heading unwrapped next to the vehicle's."""
+        row = [ref["target_x"], ref["target_y"], ref["target_z"], unwrap_near(ref["target_psi"], state[3])]
+        return [list(row) for _ in range(horizon + 1)]
+
+    def control_residuals(self, ops: Any, x: Sequence[Any], u: Sequence[Any], ref_k: Sequence[Any],
+                          weights: Mapping[str, float]) -> list[Any]:
+        """Position (soft beyond ``huber``), depth, heading, body velocities and yaw rate."""
+        w = {k: math.sqrt(v) for k, v in weights.items()}
+        dx, dy, dz = ref_k[0] - x[0], ref_k[1] - x[1], ref_k[2] - x[2]
+        scale = soft_position_scale(ops, dx * dx + dy * dy, w["position"], weights["huber"])
+        return [scale * dx, scale * dy, w["depth"] * dz, *heading_residuals(ops, x[3] - ref_k[3], w["heading"]),
+                w["velocity"] * x[4], w["velocity"] * x[5], w["yaw_rate"] * x[7]]

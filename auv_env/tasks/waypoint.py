@@ -4,11 +4,19 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
-from auv_env.tasks.base import ObservationSpec, Task, TaskStep, check_positive, check_range
+from auv_env.tasks.base import (
+    ObservationSpec,
+    Task,
+    TaskStep,
+    check_positive,
+    check_range,
+    soft_position_scale,
+)
 
 _POS = 20.0  # m, position scale of the observation
 _CLIP = 5.0
@@ -94,3 +102,29 @@ class WaypointTask(Task):
             errors=(distance,),
             progress={"distance": distance},
         )
+
+    # -- control-relevant definition ----------------------------------------------------------------------------
+    #: position/depth/sway/yaw_rate: residual weights (squared in the cost); bearing: weight of the goal bearing,
+    #: faded out inside ~2 m where the heading is free; huber: distance (m) beyond which position costs grow linearly.
+    control_weights = MappingProxyType({"position": 2.0, "depth": 2.0, "bearing": 20.0, "sway": 2.0, "yaw_rate": 2.0,
+                                        "huber": 5.0})
+    control_reference_names = ("goal_x", "goal_y", "goal_z")
+
+    def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
+                          t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
+        """The goal at every stage."""
+        return [[ref["goal_x"], ref["goal_y"], ref["goal_z"]] for _ in range(horizon + 1)]
+
+    def control_residuals(self, ops: Any, x: Sequence[Any], u: Sequence[Any], ref_k: Sequence[Any],
+                          weights: Mapping[str, float]) -> list[Any]:
+        """Horizontal position (soft beyond ``huber``), depth, goal bearing, sway speed and yaw rate."""
+        w = {k: math.sqrt(v) for k, v in weights.items()}
+        dx, dy, dz = ref_k[0] - x[0], ref_k[1] - x[1], ref_k[2] - x[2]
+        q = dx * dx + dy * dy
+        scale = soft_position_scale(ops, q, w["position"], weights["huber"])
+        norm = ops.sqrt(q + 1.0)
+        cos_b = (ops.cos(x[3]) * dx + ops.sin(x[3]) * dy) / norm
+        sin_b = (ops.cos(x[3]) * dy - ops.sin(x[3]) * dx) / norm
+        fade = ops.sqrt(q / (q + 4.0)) * w["bearing"]
+        return [scale * dx, scale * dy, w["depth"] * dz, fade * (1.0 - cos_b), fade * sin_b, w["sway"] * x[5],
+                w["yaw_rate"] * x[7]]

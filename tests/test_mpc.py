@@ -1,0 +1,184 @@
+"""NMPC: prediction accuracy, route agreement with IPOPT, parameters without recompilation, task contract, RLS."""
+
+import time
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import auv_env
+import coefficients
+from agents.mpc import HYDRO_NAMES, MPCController, RecursiveLeastSquares, theta_of
+from auv_env.identification import exciting_rollout
+from auv_env.ops import FLOAT_OPS
+from auv_env.tasks import WaypointTask
+
+
+def _run(env, controller, seed, steps=None):
+    obs, _ = env.reset(seed=seed)
+    start, k = True, 0
+    while True:
+        action, _ = controller.predict(obs, episode_start=np.array([start]))
+        start = False
+        obs, _, terminated, truncated, info = env.step(action)
+        k += 1
+        if terminated or truncated or (steps is not None and k >= steps):
+            return info
+
+
+def test_one_step_prediction_matches_the_adaptive_plant():
+    """With the plant's coefficients the MPC's step (prediction_substeps fixed RK4 sub-steps, smooth |.|) agrees with
+    the env's adaptive, accurate step: both are within 1e-3 of the exact flow, so within 2e-3 of each other
+    (relative, floor 0.01); measured: positions <= 2e-6, velocities <= 1e-3 (yaw rate), thrust exact."""
+    env = gym.make("auv_env/Waypoint-v0", disturbance=None, perturbation=0.3)
+    env.reset(seed=4)
+    mpc = MPCController(env, coefficients=env.unwrapped.coefficients, jit=False)
+    nmpc = mpc.nmpc
+    assert nmpc.substeps == env.unwrapped.simulation.prediction_substeps
+    rng = np.random.default_rng(0)
+    p = nmpc.parameters(np.zeros((nmpc.N + 1, nmpc.n_ref)), mpc.theta, np.zeros(2))[:, 0]
+    worst = np.zeros(12)
+    for _ in range(25):
+        x = mpc.augmented_state(0, mpc.views[0], np.asarray(env.unwrapped.state))
+        u = rng.uniform(-0.45, 0.45, 3)  # inside the thrust polytope (|a_X| + |a_N| <= 1)
+        predicted = np.asarray(nmpc.F(x, u, p)).ravel()
+        env.step(u)
+        actual = np.concatenate([env.unwrapped.state, env.unwrapped.thruster_forces])
+        worst = np.maximum(worst, np.abs(predicted[:12] - actual) / np.maximum(np.abs(actual), 1e-2))
+        np.testing.assert_array_equal(predicted[12:], u)  # the previous-control state
+    assert worst.max() < 2e-3
+    assert worst[:4].max() < 1e-4 and worst[8:].max() < 1e-9
+
+
+@pytest.fixture(scope="module")
+def warm_problems():
+    """States along an IPOPT closed loop (Waypoint, N = 10) with IPOPT's warm-started solutions there."""
+    env = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    ipopt = MPCController(env, horizon=10, solver="ipopt")
+    obs, _ = env.reset(seed=7)
+    problems = []
+    for k in range(12):
+        u_prev = ipopt._memory[0]["u_prev"].copy()
+        action, _ = ipopt.predict(obs, episode_start=np.array([k == 0]))
+        if k % 3 == 2:
+            problems.append((env.unwrapped.state.copy(), env.unwrapped.thruster_forces.copy(), u_prev,
+                             env.unwrapped.time, action.copy()))
+        obs, *_ = env.step(action)
+    return env, problems
+
+
+@pytest.mark.parametrize("qp_solver", ["hpipm", "daqp"])
+def test_gauss_newton_routes_agree_with_ipopt(warm_problems, qp_solver):
+    """Converged Gauss-Newton (``gn``) on either QP reaches IPOPT's first control within 1e-3 (the same KKT point;
+    IPOPT's tolerance 1e-6), and two warm-started real-time iterations within 0.05."""
+    env, problems = warm_problems
+    gn = MPCController(env, horizon=10, solver="gn", qp_solver=qp_solver, max_iter=50)
+    rti = MPCController(env, horizon=10, solver="rti", qp_solver=qp_solver)
+    for state, forces, u_prev, t, ipopt_action in problems:
+        for mpc, tol in ((gn, 1e-3), (rti, 0.05)):
+            nmpc, mem = mpc.nmpc, mpc._memory[0]
+            mem["u_prev"] = u_prev
+            x0 = np.concatenate([state, forces, u_prev])
+            refs = np.asarray(env.unwrapped.simulation.task.control_reference(
+                FLOAT_OPS, env.unwrapped.reference, {}, state.tolist(), t, nmpc.N, nmpc.dt, nmpc.weights))
+            P = nmpc.parameters(refs, mpc.theta, np.zeros(2))
+            warm, ok, _ = nmpc.solve(x0, P, None)  # a converged start, then the RTI from its shift
+            assert ok
+            sol, ok, _ = nmpc.solve(x0, P, warm if mpc is rti else None)
+            assert ok
+            np.testing.assert_allclose(sol["U"][:, 0], ipopt_action, atol=tol)
+
+
+def test_coefficients_are_parameters_no_recompilation(tmp_path, monkeypatch):
+    """Switching the coefficient set (oracle on randomised plants, or explicitly) changes the plan, not the build:
+    no new compiled library appears, and a switch plus a solve costs a small fraction of the (cached) build."""
+    monkeypatch.setenv("AUV_ENV_CACHE", str(tmp_path))
+    env = gym.make("auv_env/Waypoint-v0", perturbation=0.4)
+    start = time.perf_counter()
+    oracle = MPCController(env, oracle=True, horizon=10)
+    first_build = time.perf_counter() - start
+    libraries = sorted(tmp_path.glob("*.so"))
+    assert len(libraries) == 1
+    assert oracle.oracle and oracle.stats["oracle"]
+    for seed in (3, 4, 5):  # a new plant each episode: its coefficients enter as parameters
+        obs, _ = env.reset(seed=seed)
+        oracle.predict(obs, episode_start=np.array([True]))
+        np.testing.assert_array_equal(oracle._memory[0]["theta"], theta_of(env.unwrapped.coefficients))
+        obs, *_ = env.step(oracle.predict(obs)[0])
+    assert sorted(tmp_path.glob("*.so")) == libraries
+    view = oracle.views[0]
+    oracle.wrench(0, view)
+    t0 = time.perf_counter()
+    u_true = oracle.wrench(0, view)
+    warm_solve = time.perf_counter() - t0
+    t0 = time.perf_counter()  # within an episode: another set, the next solve uses it
+    oracle.set_coefficients(0, coefficients.load("hong2022").with_values(X_u=-60.0, X_uu=-50.0, N_r=-6.0))
+    u_other = oracle.wrench(0, view)
+    switch = time.perf_counter() - t0
+    assert not np.allclose(u_other, u_true, atol=1e-3)
+    assert switch < 0.05 * first_build and warm_solve < 0.05 * first_build
+
+
+def test_a_task_without_control_definition_fails_clearly():
+    class BareTask(WaypointTask):
+        control_weights = None
+
+    env = gym.make("auv_env/Waypoint-v0")
+    env.unwrapped.simulation.task = BareTask()
+    with pytest.raises(ValueError, match="defines no control cost"):
+        MPCController(env, jit=False)
+
+
+def test_unknown_options_fail_at_construction():
+    env = gym.make("auv_env/Waypoint-v0")
+    with pytest.raises(ValueError, match="qp_solver"):
+        MPCController(env, qp_solver="bogus")
+    with pytest.raises(ValueError, match="unknown weight"):
+        MPCController(env, weights={"nonsense": 1.0}, jit=False)
+    with pytest.raises(ValueError, match="oracle and adaptive"):
+        MPCController(env, oracle=True, adaptive=True)
+
+
+def test_rls_converges_to_the_plant_on_an_exciting_trajectory():
+    """From the nominal prior, RLS (forgetting 0.999) on a 240 s multi-sine rollout of a plant with every
+    coefficient off by up to 30 % recovers all 12 within 1 % (measured: 0.2 %)."""
+    nominal = coefficients.load("hong2022")
+    factors = np.random.default_rng(1).uniform(0.7, 1.3, len(HYDRO_NAMES))
+    plant = nominal.with_values(**{n: getattr(nominal, n) * f for n, f in zip(HYDRO_NAMES, factors)})
+    log = exciting_rollout(plant, duration=240.0, dt=0.02, seed=0)
+    states = np.column_stack([log[k] for k in ("x", "y", "z", "psi", "u", "v", "w", "r")])
+    tau = np.column_stack([log[k] for k in ("tau_X", "tau_Z", "tau_N")])
+    rls = RecursiveLeastSquares(nominal, lam=0.999)
+    assert not rls.excited
+    for k in range(len(states) - 1):
+        rls.update(states[k], states[k + 1], tau[k], 0.02)
+    assert rls.excited
+    estimate = rls.coefficients()
+    for name in HYDRO_NAMES:
+        assert getattr(estimate, name) == pytest.approx(getattr(plant, name), rel=0.01), name
+
+
+def test_rls_skips_steps_without_excitation():
+    rls = RecursiveLeastSquares(coefficients.load("hong2022"))
+    rest = np.zeros(8)
+    assert not rls.update(rest, rest, np.zeros(3), 0.2)
+    assert rls.updates == 0 and rls.coefficients() is rls.prior
+
+
+def test_delay_compensation_predicts_through_pending_actions():
+    """With a 3-step action delay, predicting through the pending actions tracks depth and heading better."""
+    env = auv_env.make("auv_env/DepthHeading-v0", delay=3, disturbance=None, max_episode_steps=200)
+    scores = {}
+    for compensate in (True, False):
+        mpc = MPCController(env, delay_compensation=compensate)
+        info = _run(env, mpc, seed=2)
+        scores[compensate] = info["episode_metrics"]["rms_heading"]
+    assert scores[True] < scores[False]
+
+
+def test_adaptive_mpc_runs_and_updates_parameters():
+    env = auv_env.make("auv_env/DepthHeading-v0", perturbation=0.3, disturbance=None, max_episode_steps=150)
+    mpc = MPCController(env, adaptive=True)
+    _run(env, mpc, seed=0)
+    assert mpc.stats["failures"] == 0
+    assert mpc._memory[0]["rls"].updates > 100
