@@ -158,22 +158,13 @@ class LOSPIDController(Controller):
         raise ValueError(f"LOSPIDController has no guidance for task {task!r}")
 
     def _path_guidance(self, index: int, x: float, y: float, ref: dict) -> tuple[float, float, float]:
-        wx, wy, wz = ref["wx"], ref["wy"], ref["wz"]
-        last = len(wx) - 2
-        while True:
-            k = self._segment[index]
-            tx, ty = wx[k + 1] - wx[k], wy[k + 1] - wy[k]
-            length = math.hypot(tx, ty)
-            along = ((x - wx[k]) * tx + (y - wy[k]) * ty) / length
-            if along >= length and k < last:
-                self._segment[index] = k + 1
-                continue
-            break
-        cross = ((y - wy[k]) * tx - (x - wx[k]) * ty) / length
-        course = math.atan2(ty, tx)
+        task = self.simulation.task  # the path geometry is the task's (per-segment length and course, computed once)
+        k, along, cross = task.locate(ref, self._segment[index], x, y)
+        self._segment[index] = k
+        length, course = ref["seg_length"][k], ref["seg_course"][k]
         psi_d = course - math.atan(cross / self.lookahead)
         ahead = min(max((along + self.lookahead) / length, 0.0), 1.0)
-        z_d = wz[k] + ahead * (wz[k + 1] - wz[k])
+        z_d = ref["wz"][k] + ahead * (ref["wz"][k + 1] - ref["wz"][k])
         return psi_d, z_d, self.cruise_speed
 
     # -- autopilot ---------------------------------------------------------------------------------------
