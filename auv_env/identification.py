@@ -45,9 +45,11 @@ Any other non-numeric or infinite cell is an error naming the file, the line and
 from __future__ import annotations
 
 import csv
+import functools
 import itertools
 import math
 import os
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -333,23 +335,59 @@ _DYN = ("z", "psi", "u", "v", "w", "r")  # the states that enter Eq. 3 or are me
 _STATE_INDEX = (dynamics.IZ, dynamics.IPSI, dynamics.IU, dynamics.IV, dynamics.IW, dynamics.IR)
 
 
-def _step_function(vehicle: CoefficientSet, substeps: int, smooth_abs: float | None) -> Any:
-    """CasADi Function (s6, tau3, dt, theta12, d, current3) -> s6: the shared rk4_step on symbols."""
+def _vehicle_vector(vehicle: CoefficientSet) -> np.ndarray:
+    return np.array([vehicle.mass, vehicle.I_z, vehicle.weight, vehicle.buoyancy])
+
+
+@functools.lru_cache(maxsize=8)
+def _step_function(substeps: int, smooth_abs: float | None) -> Any:
+    """CasADi Function (s6, tau3, dt, theta12, d, current3, vehicle4) -> s6: the shared rk4_step on symbols.
+
+    ``vehicle4`` = (mass, I_z, W, B). The state's x, y do not enter the dynamics and are left out.
+    """
     import casadi as ca
 
     s6, tau, dt = ca.SX.sym("s", 6), ca.SX.sym("tau", 3), ca.SX.sym("dt")
-    theta, d, cur = ca.SX.sym("theta", 12), ca.SX.sym("d"), ca.SX.sym("current", 3)
-    coeffs = SimpleNamespace(mass=vehicle.mass, I_z=vehicle.I_z, weight=vehicle.weight, buoyancy=vehicle.buoyancy,
+    theta, d, cur, veh = ca.SX.sym("theta", 12), ca.SX.sym("d"), ca.SX.sym("current", 3), ca.SX.sym("vehicle", 4)
+    coeffs = SimpleNamespace(mass=veh[0], I_z=veh[1], weight=veh[2], buoyancy=veh[3],
                              **{n: theta[i] for i, n in enumerate(HYDRODYNAMIC_NAMES)})
-    state = ca.vertcat(0.0, 0.0, *[s6[i] for i in range(6)])  # x, y do not enter the dynamics
+    state = ca.vertcat(0.0, 0.0, *[s6[i] for i in range(6)])
     nxt = dynamics.rk4_step(state, tau, coeffs, dt, d, cur, smooth_abs=smooth_abs, substeps=substeps)
-    return ca.Function("step", [s6, tau, dt, theta, d, cur], [nxt[2:]])
+    return ca.Function("step", [s6, tau, dt, theta, d, cur, veh], [nxt[2:]])
+
+
+@functools.lru_cache(maxsize=8)
+def _step_jacobian(substeps: int, smooth_abs: float | None) -> Any:
+    """The step and its Jacobians with respect to state, coefficients, disturbance and current.
+
+    Compiled once per process when a C compiler exists.
+    """
+    import casadi as ca
+
+    step = _step_function(substeps, smooth_abs)
+    sj, tj, dj, cj, vj = (ca.SX.sym(nm, k) for nm, k in (("s", 6), ("t", 12), ("d", 1), ("c", 3), ("v", 4)))
+    uj, hj = ca.SX.sym("u", 3), ca.SX.sym("h")
+    nxt = step(sj, uj, hj, tj, dj, cj, vj)
+    return ca.Function("oe_step_jac", [sj, uj, hj, tj, dj, cj, vj],
+                       [nxt, ca.jacobian(nxt, sj), ca.jacobian(nxt, tj), ca.jacobian(nxt, dj), ca.jacobian(nxt, cj)],
+                       _jit_options())
+
+
+def _jit_options() -> dict[str, Any]:
+    """CasADi's own JIT (C via gcc, -O1) when a compiler exists: the step and its Jacobian run ~20x faster."""
+    import shutil
+
+    compiler = shutil.which("gcc") or shutil.which("cc")
+    if compiler is None or os.environ.get("AUV_ENV_NO_JIT"):
+        return {}
+    return {"jit": True, "compiler": "shell", "jit_options": {"compiler": compiler, "flags": ["-O1"], "verbose": False},
+            "jit_cleanup": True}
 
 
 def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: CoefficientSet | None = None, *,
-                 segment_duration: float = 5.0, disturbance: str | None = "segment", current: bool = False,
+                 segment_duration: float = 3.0, disturbance: str | None = "ramp", current: bool = False,
                  sigma: Mapping[str, float] | None = None, max_substep: float = 0.05, passes: int = 2,
-                 smooth_abs: float | None = 1e-3, max_iter: int = 200) -> Identification:
+                 smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100) -> Identification:
     """Output-error identification by multiple shooting over segments (module docstring).
 
     Args:
@@ -357,14 +395,18 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         vehicle: Supplies mass, I_z, W and B (not identified).
         start: Initial coefficients (a prior set or an equation-error estimate); default ``vehicle``.
         segment_duration: Length of the shooting segments (s); each has its own free initial state.
-        disturbance: ``None`` (no sway disturbance), ``"constant"`` (one constant d_Y) or ``"segment"`` (one
-            constant d_Y per segment: a slowly varying disturbance).
+        disturbance: ``None`` (no sway disturbance), ``"constant"`` (one constant d_Y), ``"segment"`` (one
+            constant d_Y per segment) or ``"ramp"`` (d_Y linear in time within each segment: level and slope per
+            segment, for a disturbance that varies on the scale of a segment, such as an OU process).
         current: Estimate a constant horizontal current (V_N, V_E) as well.
         sigma: Channel noise levels for the first pass (default :data:`DEFAULT_SIGMA`).
         max_substep: Largest RK4 sub-step (s) of the prediction.
         passes: Fits; after each, channel noise levels are re-estimated from the residuals.
         smooth_abs: Smoothing of |.| for the derivatives (the error it makes is at most this, in m/s or rad/s).
-        max_iter: IPOPT iteration limit per pass.
+        solver: ``"gauss-newton"`` (default: Levenberg-Marquardt on the Gauss-Newton Hessian, solved through
+            the block-arrow structure - segment unknowns eliminated by a Schur complement) or ``"ipopt"`` (the
+            same problem handed to IPOPT with the exact Hessian: the reference, several times slower).
+        max_iter: Iteration limit per pass.
 
     Returns:
         The estimate with its Gauss-Newton covariance (scaled by the reduced chi-square);
@@ -372,10 +414,15 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     """
     import casadi as ca
 
-    if disturbance not in (None, "constant", "segment"):
-        raise CoefficientError(f"output_error: disturbance must be None, 'constant' or 'segment', got {disturbance!r}")
-    if not segment_duration > 0:
+    if disturbance not in (None, "constant", "segment", "ramp"):
+        raise CoefficientError(f"output_error: disturbance must be None, 'constant', 'segment' or 'ramp', got "
+                               f"{disturbance!r}")
+    if disturbance == "ramp" and solver == "ipopt":
+        raise CoefficientError("output_error: disturbance='ramp' is implemented for solver='gauss-newton' only")
+    if not (isinstance(segment_duration, (int, float)) and segment_duration > 0):
         raise CoefficientError(f"output_error: segment_duration must be > 0, got {segment_duration!r}")
+    if solver not in ("gauss-newton", "ipopt"):
+        raise CoefficientError(f"output_error: solver must be 'gauss-newton' or 'ipopt', got {solver!r}")
     start = start or vehicle
     t = np.asarray(log["time"], dtype=float)
     n = len(t)
@@ -383,12 +430,15 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         raise CoefficientError(f"identify: the log needs at least {MIN_SAMPLES} samples, got {n}")
     meas = np.column_stack([np.asarray(log[c], dtype=float) for c in _DYN])  # (n, 6), NaN = missing
     mask = np.isfinite(meas)
+    if not mask.any(axis=0).all():
+        raise CoefficientError(f"identify: channel(s) {[c for c, ok in zip(_DYN, mask.any(axis=0)) if not ok]} "
+                               "have no sample")
     tau = np.column_stack([np.asarray(log[c], dtype=float) for c in TAU_COLUMNS])
     known_d = np.asarray(log.get("sway_disturbance", np.zeros(n)), dtype=float)
     known_d = np.where(np.isfinite(known_d), known_d, 0.0)
     steps = np.diff(t)
     substeps = max(1, math.ceil(float(steps.max()) / max_substep - 1e-9))
-    # segments: runs of samples of about segment_duration; each simulated from its first sample
+    # segments of about segment_duration; a segment's end sample is the next one's start
     bounds = [0]
     while bounds[-1] < n - 1:
         k = int(np.searchsorted(t, t[bounds[-1]] + segment_duration - 1e-9))
@@ -397,101 +447,247 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         bounds.pop(-2)
     segments = list(itertools.pairwise(bounds))
     G = len(segments)
-    step = _step_function(vehicle, substeps, smooth_abs)
+    K = max(b - a for a, b in segments)
+    # padded to K steps with dt = 0 (the state stands still) and zero weights
+    U, H, Dk = np.zeros((3, K * G)), np.zeros((1, K * G)), np.zeros((1, K * G))
+    sample = np.full((G, K + 1), -1)  # sample index of each simulated column, -1 = not compared
+    for g, (a, b) in enumerate(segments):
+        U[:, g * K:g * K + b - a] = tau[a:b].T
+        H[0, g * K:g * K + b - a] = steps[a:b]
+        Dk[0, g * K:g * K + b - a] = known_d[a:b]
+        last = b if g == G - 1 else b - 1
+        sample[g, :last - a + 1] = np.arange(a, last + 1)
 
     theta0 = np.array([getattr(start, nm) for nm in HYDRODYNAMIC_NAMES])
     floor = 1e-3 * max(float(np.abs(theta0).max()), 1.0)  # signed scale: p = 1 is the start, p > 0 keeps the sign
     theta_scale = np.where(np.abs(theta0) >= floor, theta0, -floor)
     s_scale = np.array([1.0, 0.1, 0.1, 0.1, 0.1, 0.1])
-    n_d = {None: 0, "constant": 1, "segment": G}[disturbance]
-    n_c = 2 if current else 0
-    p = ca.MX.sym("p", 12)                        # theta / theta_scale
-    S0 = ca.MX.sym("S0", 6, G)                    # segment initial states / s_scale
-    D = ca.MX.sym("D", n_d) if n_d else None      # sway disturbance (N)
-    C = ca.MX.sym("C", n_c) if n_c else None      # current (m/s)
-    theta = p * theta_scale
-    cur = ca.vertcat(C, 0.0) if n_c else ca.DM.zeros(3, 1)
-    # segments padded to a common length K with dt = 0 steps (the state stands still) and zero weights
-    K = max(b - a for a, b in segments)
-    U = np.zeros((3, K * G))
-    H = np.zeros((1, K * G))
-    Dk = np.zeros((1, K * G))
-    cols = np.zeros(((K + 1) * G), dtype=int)  # sample index of each simulated column
-    used = np.zeros(((K + 1) * G), dtype=bool)
+    n_d = {None: 0, "constant": 1, "segment": G, "ramp": 2 * G}[disturbance]  # ramp: levels, then slopes
+    ramp = np.zeros((G, K))  # ramp: d = level + slope (t - t_start) / segment_duration within a segment
     for g, (a, b) in enumerate(segments):
-        U[:, g * K:g * K + b - a] = tau[a:b].T
-        H[0, g * K:g * K + b - a] = steps[a:b]
-        Dk[0, g * K:g * K + b - a] = known_d[a:b]
-        last = b if g == G - 1 else b - 1  # a segment's end sample is the next one's start
-        cols[g * (K + 1):g * (K + 1) + last - a + 1] = np.arange(a, last + 1)
-        used[g * (K + 1):g * (K + 1) + last - a + 1] = True
-    s_sym, th_sym, d_sym, c_sym = ca.SX.sym("s", 6), ca.SX.sym("th", 12), ca.SX.sym("d"), ca.SX.sym("c", 3)
-    u_sym, h_sym, k_sym = ca.SX.sym("u", 3, K), ca.SX.sym("h", 1, K), ca.SX.sym("kd", 1, K)
-    traj, s_k = [s_sym], s_sym
-    for k in range(K):
-        s_k = step(s_k, u_sym[:, k], h_sym[k], th_sym, d_sym + k_sym[k], c_sym)
-        traj.append(s_k)
-    seg = ca.Function("oe_segment", [s_sym, u_sym, h_sym, k_sym, th_sym, d_sym, c_sym], [ca.horzcat(*traj)])
-    seg_all = seg.map(G)
-    d_all = (D.T if disturbance == "segment" else ca.repmat(D, 1, G)) if n_d else ca.DM.zeros(1, G)
-    X = seg_all(S0 * ca.repmat(ca.DM(s_scale), 1, G), U, H, Dk, ca.repmat(theta, 1, G), d_all, ca.repmat(cur, 1, G))
-    sim_idx = np.flatnonzero(used)
-    sim = X[:, sim_idx.tolist()]  # (6, n): the simulated state at every sample
-    assert np.array_equal(cols[sim_idx], np.arange(n))
-    z = ca.vertcat(p, ca.vec(S0), *(x for x in (D, C) if x is not None))
-    data = ca.MX.sym("data", 12 * n)  # measurements Y (6, n), then weights W (6, n): 1/sigma, 0 where missing
-    Y, W = ca.reshape(data[:6 * n], 6, n), ca.reshape(data[6 * n:], 6, n)
-    res = ca.vec((sim - Y) * W)
-    res_fn = ca.Function("oe_residual", [z, data], [res])
-    jac_fn = ca.Function("oe_jacobian", [z, data], [ca.jacobian(res, z)])
-    nlp = {"x": z, "p": data, "f": 0.5 * ca.dot(res, res)}
-    solver = ca.nlpsol("oe", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False, "ipopt.max_iter": max_iter,
-                                            "ipopt.tol": 1e-10, "ipopt.sb": "yes"})
-    # starting point: coefficients from `start`; segment states from the measurements (gaps interpolated)
+        ramp[g, :b - a] = (t[a:b] - t[a]) / segment_duration
+    n_c = 2 if current else 0
     filled = meas.copy()
     for j in range(6):
         ok = mask[:, j]
-        filled[:, j] = np.interp(t, t[ok], meas[ok, j]) if ok.any() else 0.0
-    s0 = np.array([filled[a] / s_scale for a, _ in segments]).T
-    z0 = np.concatenate([np.ones(12), s0.ravel(order="F"), np.zeros(n_d + n_c)])
-    Ymat = np.where(mask, meas, 0.0).T
+        filled[:, j] = np.interp(t, t[ok], meas[ok, j])
+    S0 = np.array([filled[a] / s_scale for a, _ in segments]).T  # (6, G), scaled
+    pvec = np.ones(12)
+    D = np.zeros(n_d)
+    C = np.zeros(n_c)
+    cols = sample.ravel()
+    used = cols >= 0
+    Y = np.zeros((6, G * (K + 1)))
+    Mk = np.zeros((6, G * (K + 1)), dtype=bool)
+    Y[:, used] = np.where(mask, meas, 0.0)[cols[used]].T
+    Mk[:, used] = mask[cols[used]].T
     sig = np.array([(sigma or DEFAULT_SIGMA)[c] for c in _DYN], dtype=float)
     stats: list[dict[str, Any]] = []
-    for _ in range(max(1, passes)):
-        Wmat = np.where(mask, 1.0 / sig, 0.0).T
-        pdata = np.concatenate([Ymat.ravel(order="F"), Wmat.ravel(order="F")])
-        sol = solver(x0=z0, p=pdata)
-        stats.append({"status": solver.stats()["return_status"], "iterations": solver.stats()["iter_count"]})
-        z0 = np.asarray(sol["x"]).ravel()
-        e = np.asarray(res_fn(z0, pdata)).reshape(n, 6).T  # weighted residuals (6, n)
-        sig = np.array([sig[j] * math.sqrt(float(np.mean(e[j, mask[:, j]] ** 2))) if mask[:, j].any() else sig[j]
-                        for j in range(6)])
-        sig = np.maximum(sig, 1e-9)
-    if not stats[-1]["status"].startswith("Solve_Succeeded"):
-        raise CoefficientError(f"output_error: IPOPT did not converge ({stats[-1]['status']})")
-    Wmat = np.where(mask, 1.0 / sig, 0.0).T
-    pdata = np.concatenate([Ymat.ravel(order="F"), Wmat.ravel(order="F")])
-    e = np.asarray(res_fn(z0, pdata)).ravel()
-    J = np.asarray(ca.DM(jac_fn(z0, pdata)).full())
+
+    def d_per_segment(Dv: np.ndarray) -> np.ndarray:
+        if not n_d:
+            return np.zeros(G)
+        return Dv[:G] if disturbance in ("segment", "ramp") else np.full(G, Dv[0])
+
+    def c3(Cv: np.ndarray) -> np.ndarray:
+        return np.array([Cv[0], Cv[1], 0.0]) if n_c else np.zeros(3)
+
+    if solver == "gauss-newton":
+        # forward sensitivities, step by step over all segments at once: J_{k+1} = A_k J_k + B_k
+        stepj = _step_jacobian(substeps, smooth_abs).map(G)
+        veh = np.tile(_vehicle_vector(vehicle)[:, None], (1, G))
+        m = 6 * (K + 1)
+        U3, H3, D3 = U.reshape(3, G, K), H.reshape(1, G, K), Dk.reshape(1, G, K)
+
+        def evaluate(pv, S, Dv, Cv, want_jac=True):
+            th = np.tile((pv * theta_scale)[:, None], (1, G))
+            dd = d_per_segment(Dv)
+            cc = np.tile(c3(Cv)[:, None], (1, G))
+            x = S * s_scale[:, None]                                     # (6, G)
+            Xs = np.zeros((G, K + 1, 6))
+            Xs[:, 0] = x.T
+            slope = Dv[G:] if disturbance == "ramp" else np.zeros(G)
+            sens = [np.tile(np.diag(s_scale), (G, 1, 1)), np.zeros((G, 6, 12)), np.zeros((G, 6, 1)),
+                    np.zeros((G, 6, 3)), np.zeros((G, 6, 1))]
+            J = [np.zeros((G, K + 1, 6, w_)) for w_ in (6, 12, 1, 3, 1)]
+            J[0][:, 0] = sens[0]
+            for k in range(K):
+                out = stepj(x, U3[:, :, k], H3[:, :, k], th, (dd + slope * ramp[:, k] + D3[0, :, k])[None, :], cc,
+                            veh)
+                x = np.asarray(out[0])
+                Xs[:, k + 1] = x.T
+                if want_jac:
+                    A = np.asarray(out[1]).reshape(6, G, 6).transpose(1, 0, 2)  # (G, 6, 6): d next / d state
+                    for i, width in enumerate((6, 12, 1, 3)):
+                        prop = np.einsum("gij,gjk->gik", A, sens[i])
+                        if i:
+                            prop = prop + np.asarray(out[i + 1]).reshape(6, G, width).transpose(1, 0, 2)
+                        sens[i] = prop
+                        J[i][:, k + 1] = prop
+                    B_d = np.asarray(out[3]).reshape(6, G, 1).transpose(1, 0, 2)
+                    sens[4] = np.einsum("gij,gjk->gik", A, sens[4]) + B_d * ramp[:, k, None, None]
+                    J[4][:, k + 1] = sens[4]
+            Wt = np.where(Mk, 1.0 / sig[:, None], 0.0).reshape(6, G, K + 1).transpose(1, 2, 0)  # (G, K+1, 6)
+            Yg = Y.reshape(6, G, K + 1).transpose(1, 2, 0)
+            r = ((Xs - Yg) * Wt).reshape(G, m)
+            if not want_jac:
+                return r, None
+            w = Wt.reshape(G, m, 1)
+            Js = J[0].reshape(G, m, 6) * w
+            Jt = J[1].reshape(G, m, 12) * w * theta_scale[None, None, :]
+            Jd = J[2].reshape(G, m, 1) * w
+            Jc = J[3].reshape(G, m, 3)[:, :, :2] * w
+            Je = J[4].reshape(G, m, 1) * w
+            return r, (Js, Jt, Jd, Jc, Je)
+
+        def local_block(J):
+            Js, _, Jd, _, Je = J
+            return {"segment": np.concatenate([Js, Jd], axis=2), "ramp": np.concatenate([Js, Jd, Je], axis=2)
+                    }.get(disturbance, Js)
+
+        def global_block(J):
+            _, Jt, Jd, Jc, _ = J
+            return np.concatenate([Jt] + ([Jd] if disturbance == "constant" else []) + ([Jc] if n_c else []), axis=2)
+
+        def solve(pv, S, Dv, Cv):
+            lam = 1e-3
+            r, J = evaluate(pv, S, Dv, Cv)
+            cost = 0.5 * float(np.sum(r * r))
+            for it in range(max_iter):
+                loc = local_block(J)   # (G, m, nl): each segment's own unknowns
+                Jg = global_block(J)   # (G, m, ng): the coefficients (and a constant disturbance, the current)
+                Hll = np.einsum("gmi,gmj->gij", loc, loc)
+                Hlg = np.einsum("gmi,gmj->gij", loc, Jg)
+                Hgg = np.einsum("gmi,gmj->ij", Jg, Jg)
+                bl = np.einsum("gmi,gm->gi", loc, r)
+                bg = np.einsum("gmi,gm->i", Jg, r)
+                nl = loc.shape[2]
+                while True:
+                    Hll_d = Hll + lam * (np.einsum("gii->gi", Hll)[:, :, None] * np.eye(nl) + 1e-12 * np.eye(nl))
+                    Hgg_d = Hgg + lam * (np.diag(np.diag(Hgg)) + 1e-12 * np.eye(len(Hgg)))
+                    inv = np.linalg.inv(Hll_d)
+                    S_c = Hgg_d - np.einsum("gij,gik,gkl->jl", Hlg, inv, Hlg)
+                    rhs = bg - np.einsum("gij,gik,gk->j", Hlg, inv, bl)
+                    dg = -np.linalg.solve(S_c, rhs)
+                    dl = -np.einsum("gij,gj->gi", inv, bl + np.einsum("gij,j->gi", Hlg, dg))
+                    pv_n = pv + dg[:12]
+                    k0 = 12
+                    Dv_n, Cv_n = Dv.copy(), Cv.copy()
+                    if disturbance == "constant":
+                        Dv_n = Dv + dg[k0:k0 + 1]
+                        k0 += 1
+                    if n_c:
+                        Cv_n = Cv + dg[k0:k0 + 2]
+                    S_n = S + dl[:, :6].T
+                    if disturbance == "segment":
+                        Dv_n = Dv + dl[:, 6]
+                    elif disturbance == "ramp":
+                        Dv_n = Dv + np.concatenate([dl[:, 6], dl[:, 7]])
+                    r_n, _ = evaluate(pv_n, S_n, Dv_n, Cv_n, want_jac=False)
+                    cost_n = 0.5 * float(np.sum(r_n * r_n))
+                    if np.isfinite(cost_n) and cost_n <= cost:
+                        break
+                    lam *= 4.0
+                    if lam > 1e12:
+                        return pv, S, Dv, Cv, {"status": "stalled", "iterations": it}
+                decrease = (cost - cost_n) / max(cost, 1e-300)
+                pv, S, Dv, Cv = pv_n, S_n, Dv_n, Cv_n
+                lam = max(lam / 3.0, 1e-9)
+                r, J = evaluate(pv, S, Dv, Cv)
+                cost = cost_n
+                if decrease < 1e-10 or float(np.max(np.abs(dg[:12]))) < 1e-10:
+                    return pv, S, Dv, Cv, {"status": "converged", "iterations": it + 1}
+            return pv, S, Dv, Cv, {"status": "iteration limit", "iterations": max_iter}
+
+        for _ in range(max(1, passes)):
+            pvec, S0, D, C, info = solve(pvec, S0, D, C)
+            stats.append(info)
+            r, _ = evaluate(pvec, S0, D, C, want_jac=False)
+            e = r.reshape(G, K + 1, 6)
+            mk = Mk.reshape(6, G, K + 1).transpose(1, 2, 0)
+            sig = np.maximum(np.array([sig[j] * math.sqrt(float(np.mean(e[:, :, j][mk[:, :, j]] ** 2)))
+                                       for j in range(6)]), 1e-6)  # floor: clean synthetic logs
+        if stats[-1]["status"] == "stalled" and stats[-1]["iterations"] == 0 and len(stats) == 1:
+            raise CoefficientError("output_error: Gauss-Newton made no progress from the starting set")
+        r, J = evaluate(pvec, S0, D, C)
+        loc, Jg = local_block(J), global_block(J)
+        Hll = np.einsum("gmi,gmj->gij", loc, loc)
+        Hlg = np.einsum("gmi,gmj->gij", loc, Jg)
+        S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg, np.linalg.pinv(Hll), Hlg)
+        cov_g = np.linalg.pinv(S_c)  # the global block of (J'J)^-1
+        n_z = 12 + 6 * G + n_d + n_c
+        resid = r.ravel()
+    else:
+        step = _step_function(substeps, smooth_abs)
+        veh_dm = ca.DM(_vehicle_vector(vehicle))
+        s_sym, th_sym, d_sym, c_sym = ca.SX.sym("s", 6), ca.SX.sym("th", 12), ca.SX.sym("d"), ca.SX.sym("c", 3)
+        u_sym, h_sym, k_sym = ca.SX.sym("u", 3, K), ca.SX.sym("h", 1, K), ca.SX.sym("kd", 1, K)
+        traj, s_k = [s_sym], s_sym
+        for k in range(K):
+            s_k = step(s_k, u_sym[:, k], h_sym[k], th_sym, d_sym + k_sym[k], c_sym, veh_dm)
+            traj.append(s_k)
+        X_sym = ca.horzcat(*traj)
+        seg_in = [s_sym, u_sym, h_sym, k_sym, th_sym, d_sym, c_sym]
+        p = ca.MX.sym("p", 12)
+        S0s = ca.MX.sym("S0", 6, G)
+        Ds = ca.MX.sym("D", n_d) if n_d else None
+        Cs = ca.MX.sym("C", n_c) if n_c else None
+        cur = ca.vertcat(Cs, 0.0) if n_c else ca.DM.zeros(3, 1)
+        d_all = (Ds.T if disturbance == "segment" else ca.repmat(Ds, 1, G)) if n_d else ca.DM.zeros(1, G)
+        X = ca.Function("oe_segment", seg_in, [X_sym]).map(G)(
+            S0s * ca.repmat(ca.DM(s_scale), 1, G), U, H, Dk, ca.repmat(p * theta_scale, 1, G), d_all,
+            ca.repmat(cur, 1, G))
+        zs = ca.vertcat(p, ca.vec(S0s), *(x for x in (Ds, Cs) if x is not None))
+        data = ca.MX.sym("data", 2 * 6 * G * (K + 1))
+        Yp, Wp = ca.reshape(data[:6 * G * (K + 1)], 6, G * (K + 1)), ca.reshape(data[6 * G * (K + 1):], 6, G * (K + 1))
+        res = ca.vec((X - Yp) * Wp)
+        res_fn = ca.Function("oe_residual", [zs, data], [res])
+        jac_fn = ca.Function("oe_jacobian", [zs, data], [ca.jacobian(res, zs)])
+        nlp = ca.nlpsol("oe", "ipopt", {"x": zs, "p": data, "f": 0.5 * ca.dot(res, res)},
+                        {"ipopt.print_level": 0, "print_time": False, "ipopt.max_iter": max_iter, "ipopt.tol": 1e-9,
+                         "ipopt.sb": "yes"})
+        z0 = np.concatenate([pvec, S0.ravel(order="F"), D, C])
+        for _ in range(max(1, passes)):
+            pdata = np.concatenate([Y.ravel(order="F"), np.where(Mk, 1.0 / sig[:, None], 0.0).ravel(order="F")])
+            sol = nlp(x0=z0, p=pdata)
+            stats.append({"status": nlp.stats()["return_status"], "iterations": nlp.stats()["iter_count"]})
+            z0 = np.asarray(sol["x"]).ravel()
+            e = np.asarray(res_fn(z0, pdata)).reshape(-1, 6).T
+            sig = np.maximum(np.array([sig[j] * math.sqrt(float(np.mean(e[j, Mk[j]] ** 2))) for j in range(6)]), 1e-6)
+        if stats[-1]["status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            raise CoefficientError(f"output_error: IPOPT did not converge ({stats[-1]['status']})")
+        pdata = np.concatenate([Y.ravel(order="F"), np.where(Mk, 1.0 / sig[:, None], 0.0).ravel(order="F")])
+        resid = np.asarray(res_fn(z0, pdata)).ravel()
+        Jz = np.asarray(ca.DM(jac_fn(z0, pdata)).full())
+        cov_z = np.linalg.pinv(Jz.T @ Jz)
+        glob = list(range(12)) + list(range(12 + 6 * G + (n_d if disturbance == "segment" else 0), len(z0)))
+        cov_g = cov_z[np.ix_(glob, glob)]
+        pvec = z0[:12]
+        off = 12 + 6 * G
+        D, C = z0[off:off + n_d], z0[off + n_d:]
+        n_z = len(z0)
     m_obs = int(mask.sum())
-    dof = max(m_obs - len(z0), 1)
-    cov_z = np.linalg.pinv(J.T @ J) * float(e @ e) / dof
-    cov = cov_z[:12, :12] * np.outer(theta_scale, theta_scale)
-    beta = z0[:12] * theta_scale
+    dof = max(m_obs - n_z, 1)
+    scale = float(resid @ resid) / dof
+    cov = cov_g[:12, :12] * scale * np.outer(theta_scale, theta_scale)
+    beta = pvec * theta_scale
     fit = {}
-    e6 = (e.reshape(n, 6).T) * sig[:, None]
+    Wt = np.where(Mk, 1.0 / sig[:, None], 0.0)
+    if solver == "ipopt":  # weighted residuals as (6, columns), in the column order of Y
+        e_all = resid.reshape(-1, 6).T
+    else:
+        e_all = resid.reshape(G, K + 1, 6).transpose(2, 0, 1).reshape(6, -1)
     for j, c in enumerate(_DYN):
-        ok = mask[:, j]
-        y_c = meas[ok, j]
-        fit[c] = 1.0 - float(np.sum(e6[j, ok] ** 2)) / max(float(np.sum((y_c - y_c.mean()) ** 2)), 1e-300)
+        ok = Mk[j]
+        y_c = Y[j, ok]
+        err = e_all[j, ok] / Wt[j, ok]
+        fit[c] = 1.0 - float(np.sum(err ** 2)) / max(float(np.sum((y_c - y_c.mean()) ** 2)), 1e-300)
     extra: dict[str, Any] = {"sigma": dict(zip(_DYN, sig.tolist())), "segments": G, "substeps": substeps,
-                             "solver": stats}
-    off = 12 + 6 * G
+                             "solver": solver, "passes": stats}
     if n_d:
-        extra["sway_disturbance"] = z0[off:off + n_d].tolist()
-        extra["sway_disturbance_std"] = np.sqrt(np.maximum(np.diag(cov_z)[off:off + n_d], 0.0)).tolist()
+        extra["sway_disturbance"] = np.asarray(D).tolist()
     if n_c:
-        extra["current"] = z0[off + n_d:off + n_d + 2].tolist()
+        extra["current"] = np.asarray(C).tolist()
     return _result("output-error", beta, cov, fit, m_obs, extra)
 
 
@@ -510,13 +706,16 @@ def identified_set(result: Identification, vehicle: CoefficientSet, name: str, s
 
 # -- experiment design and synthetic logs -----------------------------------------------------------------------
 def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt: float = 0.02, seed: int = 0,
-                     perturbation: float | None = None, disturbance: Any = None,
-                     substeps: int = 1) -> dict[str, np.ndarray]:
+                     perturbation: float | None = None, disturbance: Any = None, substeps: int = 1,
+                     heave_amplitude: float = 0.5, yaw_amplitude: float = 0.9,
+                     heave_gain: float = 1.0) -> dict[str, np.ndarray]:
     """A free-running trajectory with multi-sine surge, heave and yaw excitation, logged from the env.
 
     Uses ``DepthHeading-v0`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
-    depth-keeping term in the heave input, and Schroeder-phased multi-sines of 0.02-0.5 Hz. The logged
-    ``sway_disturbance`` is the truth (drop it to pretend it is unknown).
+    depth-keeping term (scaled by ``heave_gain``) in the heave input, and random-phase multi-sines of
+    0.02-0.5 Hz with amplitudes ``heave_amplitude`` and ``yaw_amplitude`` (normalised actions). The logged
+    ``sway_disturbance`` is the truth (drop it to pretend it is unknown). For noisy logs excite harder
+    (``heave_amplitude=1.0, heave_gain=0.5``): the quadratic heave damping needs large heave speeds.
     """
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise CoefficientError(f"duration must be a positive number of seconds, got {duration!r}")
@@ -537,8 +736,9 @@ def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt
     for k in range(steps):
         state = env.state
         surge = 0.55 + 0.45 * np.tanh(2.0 * sines[0, k])
-        heave = np.clip(0.08 * (20.0 - state[2]) - 0.5 * state[6] + 0.5 * sines[1, k], -1, 1)
-        yaw = np.clip(0.9 * sines[2, k] - 0.3 * state[7], -1, 1)
+        heave = np.clip(heave_gain * (0.08 * (20.0 - state[2]) - 0.5 * state[6]) + heave_amplitude * sines[1, k],
+                        -1, 1)
+        yaw = np.clip(yaw_amplitude * sines[2, k] - 0.3 * state[7], -1, 1)
         _, _, terminated, truncated, _ = env.step(np.array([surge, heave, yaw]))
         rows.append(np.concatenate([[times[k]], state, env.tau, [env.sway_disturbance_value]]))
         if terminated or truncated:
@@ -565,3 +765,81 @@ def coverage(estimates: Sequence[Identification], truths: Sequence[CoefficientSe
     hits = np.array([[abs(e.values[n] - getattr(c, n)) <= z * e.std[n] for n in HYDRODYNAMIC_NAMES]
                      for e, c in zip(estimates, truths)])
     return {"overall": float(hits.mean()), "by_coefficient": dict(zip(HYDRODYNAMIC_NAMES, hits.mean(axis=0).tolist()))}
+
+
+# -- calibration study ------------------------------------------------------------------------------------------
+#: The study's noisy-log design: a 10-minute log at 5 Hz, OU sway disturbance (2 N, 5 s), hard excitation.
+STUDY_DISTURBANCE = {"kind": "ou", "std": 2.0, "correlation_time": 5.0}
+STUDY_EXCITATION = {"heave_amplitude": 1.0, "heave_gain": 0.5, "yaw_amplitude": 1.0}
+
+
+def random_vehicle(seed: int, spread: float = 0.3, base: str = "hong2022") -> CoefficientSet:
+    """A held-out vehicle: every hydrodynamic coefficient of ``base`` scaled by U(1 - spread, 1 + spread)."""
+    import coefficients
+
+    rng = np.random.default_rng(seed)
+    c = coefficients.load(base)
+    return c.with_values(name=f"random{seed}", **{n: getattr(c, n) * rng.uniform(1 - spread, 1 + spread)
+                                                  for n in HYDRODYNAMIC_NAMES})
+
+
+def study_draw(seed: int, duration: float = 600.0, dt: float = 0.2) -> dict[str, Any]:
+    """One draw of the calibration study: a random vehicle, a noisy log, output and equation error on it."""
+    import coefficients
+
+    truth = random_vehicle(10_000 + seed)
+    log = exciting_rollout(truth, duration=duration, dt=dt, seed=seed, disturbance=STUDY_DISTURBANCE, substeps=4,
+                           **STUDY_EXCITATION)
+    noisy = add_navigation_noise(log, np.random.default_rng(20_000 + seed))
+    oe = output_error(noisy, truth, start=coefficients.load("hong2022"))
+    ee = equation_error(noisy, truth)
+    out: dict[str, Any] = {"seed": seed, "truth": {n: getattr(truth, n) for n in HYDRODYNAMIC_NAMES}}
+    for label, res in (("output-error", oe), ("equation-error", ee)):
+        out[label] = {n: {"value": res.values[n], "std": res.std[n],
+                          "rel_error": res.values[n] / getattr(truth, n) - 1.0,
+                          "z": (res.values[n] - getattr(truth, n)) / max(res.std[n], 1e-300)}
+                      for n in HYDRODYNAMIC_NAMES}
+    return out
+
+
+def _study_main(argv: Sequence[str] | None = None) -> int:
+    import argparse
+    import json
+
+    parser = argparse.ArgumentParser(prog="python -m auv_env.identification",
+                                     description="calibration study of output- vs equation-error identification")
+    parser.add_argument("--draws", type=int, default=20)
+    parser.add_argument("--duration", type=float, default=600.0)
+    parser.add_argument("--json", help="write the per-draw results here (new file)")
+    args = parser.parse_args(argv)
+    if args.draws < 1 or not args.duration > 0:
+        print("error: --draws must be >= 1 and --duration > 0", file=sys.stderr)
+        return 2
+    if args.json and Path(args.json).exists():
+        print(f"error: --json: {args.json} exists; refusing to overwrite it", file=sys.stderr)
+        return 2
+    draws = [study_draw(i, args.duration) for i in range(args.draws)]
+    print(f"{args.draws} draws, {args.duration:g} s logs, DVL 0.04 m/s, depth 0.1 m, heading 3 deg, gyro 0.01 rad/s, "
+          "OU sway disturbance 2 N / 5 s")
+    print(f"{'coefficient':12s} {'OE max|err|':>11s} {'OE RMS err':>10s} {'OE cover95':>10s} {'OE zRMS':>8s}   "
+          f"{'EE mean err':>11s} {'EE cover95':>10s}")
+    hits = []
+    for n in HYDRODYNAMIC_NAMES:
+        e = np.array([d["output-error"][n]["rel_error"] for d in draws])
+        z = np.array([d["output-error"][n]["z"] for d in draws])
+        ee = np.array([d["equation-error"][n]["rel_error"] for d in draws])
+        zee = np.array([d["equation-error"][n]["z"] for d in draws])
+        hits.append(np.abs(z) <= 1.959964)
+        print(f"{n:12s} {np.abs(e).max():11.2%} {np.sqrt(np.mean(e * e)):10.2%} {np.mean(np.abs(z) <= 1.96):10.0%} "
+              f"{np.sqrt(np.mean(z * z)):8.2f}   {np.mean(ee):+11.1%} {np.mean(np.abs(zee) <= 1.96):10.0%}")
+    h = np.array(hits)
+    within = np.mean([[abs(d["output-error"][n]["rel_error"]) <= 0.05 for n in HYDRODYNAMIC_NAMES] for d in draws])
+    print(f"output error: 95 % intervals cover the truth for {h.mean():.1%} of coefficient-draws; "
+          f"{within:.1%} of coefficient-draws within 5 %")
+    if args.json:
+        Path(args.json).write_text(json.dumps(draws, indent=1), encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_study_main())
