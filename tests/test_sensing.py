@@ -261,3 +261,80 @@ def test_initial_estimate_and_measurements():
     assert est == ns[:8]
     assert set(m) == set(MEASUREMENT_NAMES)
     assert m["fix_valid"] == 1.0 and m["fix_x"] == est[0] and m["heading"] == est[3]
+
+
+# -- navigation filter (unit level; closed-loop checks are in test_fair_information.py) -------------------------
+def _filter(nav=None):
+    import coefficients
+    from auv_env.sensing import NavigationFilter
+
+    return NavigationFilter(nav or make_navigation("hard"), coefficients.load("hong2022"), DT)
+
+
+def test_filter_jacobian_matches_finite_differences():
+    from auv_env.physics import dynamics
+    from auv_env.sensing import ekf
+
+    f = _filter()
+    x = np.array([1.0, 2.0, 5.0, 0.4, 0.9, 0.1, 0.05, 0.2, 3.0, -1.5, 0.5, 0.2, 0.01, 0.001, 0.003])
+    tau = [20.0, -5.0, 1.0]
+    n = dynamics.substeps_for(float(dynamics.stiffness_bound(FLOAT_OPS, x[:8].tolist(), f._params, None)), DT)
+    J = np.asarray(ekf._jacobian_function(f.coefficients, DT, n, f._sway_decay)(x, tau))
+
+    def transition(z):
+        wrench = [tau[0] + z[8], tau[1] + z[10], tau[2] + z[11]]
+        vehicle = dynamics.rk4_step(z[:8], wrench, f.coefficients, DT, sway_disturbance=z[9], substeps=n)
+        return np.concatenate([vehicle, [z[8], f._sway_decay * z[9], z[10], z[11]], z[12:]])
+
+    h = 1e-6
+    fd = np.column_stack([(transition(x + h * e) - transition(x - h * e)) / (2 * h) for e in np.eye(ekf.DIM)])
+    np.testing.assert_allclose(J, fd, rtol=0, atol=1e-7)
+    # and the mean goes through the env's integrator
+    f.x, f.P = x.copy(), np.eye(ekf.DIM)
+    f.predict(tau)
+    wrench = (tau[0] + x[8], tau[1] + x[10], tau[2] + x[11])
+    np.testing.assert_array_equal(f.x[:8], dynamics.integrate(x[:8], wrench, f.coefficients, DT, x[9]))
+
+
+@pytest.mark.parametrize(("dvl_valid", "fix_valid"), [(1.0, 1.0), (0.0, 1.0), (1.0, 0.0), (0.0, 0.0)])
+def test_filter_update_equals_the_information_form(dvl_valid, fix_valid):
+    """One update against the textbook information form built here from the measurement equations."""
+    from auv_env.sensing import ekf
+
+    nav = make_navigation("hard")
+    f = _filter(nav)
+    rng = np.random.default_rng(8)
+    A = rng.normal(size=(ekf.DIM, ekf.DIM))
+    P0 = A @ A.T * 0.01 + np.eye(ekf.DIM) * 1e-3
+    x0 = rng.normal(size=ekf.DIM) * 0.1
+    x0[3] = 3.1  # near the wrap: the heading innovation must be wrapped
+    f.x, f.P = x0.copy(), P0.copy()
+    m = {"dvl_u": 0.5, "dvl_v": 0.05, "dvl_w": -0.02, "dvl_valid": dvl_valid, "depth": 0.3, "heading": -3.1,
+         "yaw_rate": 0.02, "fix_x": 0.4, "fix_y": -0.3, "fix_valid": fix_valid}
+    f.update(m)
+    rows, z, std = [], [], []
+    b_psi, b_r, s = 12, 13, 14
+
+    def row(entries, value, predicted, sigma):
+        h = np.zeros(ekf.DIM)
+        for i, v in entries.items():
+            h[i] = v
+        rows.append(h)
+        z.append(value - predicted)
+        std.append(sigma)
+
+    row({2: 1}, m["depth"], x0[2], nav.depth_std)
+    row({3: 1, b_psi: 1}, x0[3] + x0[b_psi] + wrap_angle(m["heading"] - x0[3] - x0[b_psi]), x0[3] + x0[b_psi],
+        nav.heading_std)
+    row({7: 1, b_r: 1}, m["yaw_rate"], x0[7] + x0[b_r], nav.gyro_std)
+    if dvl_valid:
+        for i, key in ((4, "dvl_u"), (5, "dvl_v"), (6, "dvl_w")):
+            row({i: 1 + x0[s], s: x0[i]}, m[key], (1 + x0[s]) * x0[i], nav.dvl_std)
+    if fix_valid:
+        row({0: 1}, m["fix_x"], x0[0], nav.usbl_std)
+        row({1: 1}, m["fix_y"], x0[1], nav.usbl_std)
+    H, y, Rinv = np.array(rows), np.array(z), np.diag(1 / np.square(std))
+    P1 = np.linalg.inv(np.linalg.inv(P0) + H.T @ Rinv @ H)
+    x1 = x0 + P1 @ H.T @ Rinv @ y
+    np.testing.assert_allclose(f.P, P1, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(f.x, x1, rtol=1e-8, atol=1e-10)

@@ -120,6 +120,7 @@ class NavigationFilter:
         q[9] = s.sway_std ** 2 * (1.0 - a * a)
         q[12:] = 1e-12  # constants, kept positive definite
         self.Q = np.diag(q)
+        self._prepare_measurement_models()
         self.x = np.zeros(DIM)
         self.P = np.eye(DIM)
 
@@ -192,42 +193,56 @@ class NavigationFilter:
 
     def update(self, measurements: Mapping[str, Any]) -> None:
         """Fuse the valid readings of one step (see the module docstring)."""
-        nav, x = self.navigation, self.x
-        m = measurements
-        rows: list[np.ndarray] = []
-        innovations: list[float] = []
-        variances: list[float] = []
-
-        def add(index: int, value: float, predicted: float, std: float, extra: dict[int, float] | None = None,
-                gain: float = 1.0) -> None:
-            h = np.zeros(DIM)
-            h[index] = gain
-            for j, v in (extra or {}).items():
-                h[j] = v
-            rows.append(h)
-            innovations.append(value - predicted)
-            variances.append(max(std, _MIN_STD) ** 2)
-
-        if float(m["dvl_valid"]) > 0.5:
+        x, m = self.x, measurements
+        dvl = float(m["dvl_valid"]) > 0.5
+        fix = float(m["fix_valid"]) > 0.5
+        rows = self._rows[(dvl, fix)]
+        H = self._H[(dvl, fix)].copy()
+        R = self._R[(dvl, fix)]
+        y = np.empty(len(rows))
+        # always present: depth, heading (+ bias, wrapped innovation), gyro (+ bias)
+        y[0] = float(m["depth"]) - x[2]
+        y[1] = float(wrap_angle(float(m["heading"]) - (x[3] + x[_BPSI])))
+        y[2] = float(m["yaw_rate"]) - (x[7] + x[_BR])
+        j = 3
+        if dvl:  # (1 + s) [u, v, w]
             k = 1.0 + x[_SCALE]
             for i, key in zip((4, 5, 6), ("dvl_u", "dvl_v", "dvl_w")):
-                add(i, float(m[key]), k * x[i], nav.dvl_std, {_SCALE: x[i]}, gain=k)
-        add(2, float(m["depth"]), x[2], nav.depth_std)
-        heading_innovation = float(wrap_angle(float(m["heading"]) - (x[3] + x[_BPSI])))
-        add(3, x[3] + x[_BPSI] + heading_innovation, x[3] + x[_BPSI], nav.heading_std, {_BPSI: 1.0})
-        add(7, float(m["yaw_rate"]), x[7] + x[_BR], nav.gyro_std, {_BR: 1.0})
-        if float(m["fix_valid"]) > 0.5:
-            add(0, float(m["fix_x"]), x[0], nav.usbl_std)
-            add(1, float(m["fix_y"]), x[1], nav.usbl_std)
-        H = np.array(rows)
-        R = np.diag(variances)
-        y = np.array(innovations)
-        S = H @ self.P @ H.T + R
-        K = np.linalg.solve(S, H @ self.P).T
+                H[j, i], H[j, _SCALE] = k, x[i]
+                y[j] = float(m[key]) - k * x[i]
+                j += 1
+        if fix:
+            y[j] = float(m["fix_x"]) - x[0]
+            y[j + 1] = float(m["fix_y"]) - x[1]
+        PHt = self.P @ H.T
+        S = H @ PHt + R
+        K = np.linalg.solve(S, PHt.T).T
         self.x = x + K @ y
-        A = np.eye(DIM) - K @ H
-        self.P = A @ self.P @ A.T + K @ R @ K.T  # Joseph form: stays symmetric positive definite
-        self.P = 0.5 * (self.P + self.P.T)
+        A = self._eye - K @ H
+        P = A @ self.P @ A.T + (K * np.diag(R)) @ K.T  # Joseph form: stays symmetric positive definite
+        self.P = 0.5 * (P + P.T)
+
+    def _prepare_measurement_models(self) -> None:
+        """Constant parts of H and R for each pattern of valid readings (DVL lock, fix)."""
+        nav = self.navigation
+        floor = _MIN_STD ** 2
+        base = [(2, {2: 1.0}, nav.depth_std), (3, {3: 1.0, _BPSI: 1.0}, nav.heading_std),
+                (7, {7: 1.0, _BR: 1.0}, nav.gyro_std)]
+        dvl = [(i, {i: 1.0}, nav.dvl_std) for i in (4, 5, 6)]  # gains set per update
+        fix = [(0, {0: 1.0}, nav.usbl_std), (1, {1: 1.0}, nav.usbl_std)]
+        self._rows, self._H, self._R = {}, {}, {}
+        for has_dvl in (False, True):
+            for has_fix in (False, True):
+                rows = base + (dvl if has_dvl else []) + (fix if has_fix else [])
+                H = np.zeros((len(rows), DIM))
+                for r, (_, entries, _) in enumerate(rows):
+                    for c, v in entries.items():
+                        H[r, c] = v
+                key = (has_dvl, has_fix)
+                self._rows[key] = rows
+                self._H[key] = H
+                self._R[key] = np.diag([max(std * std, floor) for _, _, std in rows])
+        self._eye = np.eye(DIM)
 
     # -- outputs ----------------------------------------------------------------------------------------
     @property
