@@ -259,3 +259,42 @@ def test_reading_the_view_between_steps_changes_nothing():
             obs, *_ = env.step(action)
         runs.append(np.array(actions))
     np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def accuracy_table(perturbation=0.2, episodes=10, steps=150):
+    """Print the README's accuracy table: raw readings vs onboard solution vs the controllers' EKF (RMS errors).
+
+    ``python -c "from tests.test_fair_information import accuracy_table; accuracy_table()"`` (LOS/PID on
+    Waypoint, seeds 100.., the first ``steps`` steps of each episode).
+    """
+    print("| level | quantity | raw reading | onboard solution | controller EKF |")
+    print("| --- | --- | --- | --- | --- |")
+    for level in ("moderate", "hard", "extreme"):
+        env = gym.make(WAYPOINT, navigation=level, perturbation=perturbation)
+        u, ctrl = env.unwrapped, None
+        ctrl = LOSPIDController(env)
+        filt, onboard, raw = [], [], []
+        for ep in range(episodes):
+            obs, _ = env.reset(seed=100 + ep)
+            for k in range(steps):
+                action, _ = ctrl.predict(obs)
+                if k > 0:
+                    s, m = u.state, u.measurements
+                    e, o = s - ctrl.views[0].state(), s - u.navigation_estimate
+                    e[3], o[3] = wrap_angle(e[3]), wrap_angle(o[3])
+                    filt.append(e)
+                    onboard.append(o)
+                    raw.append([math.hypot(m["fix_x"] - s[0], m["fix_y"] - s[1]) if m["fix_valid"] else np.nan,
+                                m["depth"] - s[2], wrap_angle(m["heading"] - s[3]),
+                                m["dvl_u"] - s[4] if m["dvl_valid"] else np.nan, m["yaw_rate"] - s[7]])
+                obs, _, terminated, truncated, _ = env.step(action)
+                if terminated or truncated:
+                    break
+        filt, onboard, raw = np.array(filt), np.array(onboard), np.array(raw)
+        e, o, r = (np.sqrt(np.nanmean(a ** 2, axis=0)) for a in (filt, onboard, raw))
+        horizontal = [np.sqrt(np.mean(a[:, 0] ** 2 + a[:, 1] ** 2)) for a in (onboard, filt)]
+        rows = [("horizontal position (m)", r[0], *horizontal), ("depth (m)", r[1], o[2], e[2]),
+                ("heading (deg)", *np.degrees([r[2], o[3], e[3]])), ("surge speed (m/s)", r[3], o[4], e[4]),
+                ("yaw rate (rad/s)", r[4], o[7], e[7])]
+        for name, a, b, c in rows:
+            print(f"| {level} | {name} | {a:.3g} | {b:.3g} | {c:.3g} |")
