@@ -271,8 +271,7 @@ def accuracy_table(perturbation=0.2, episodes=10, steps=150):
     print("| --- | --- | --- | --- | --- |")
     for level in ("moderate", "hard", "extreme"):
         env = gym.make(WAYPOINT, navigation=level, perturbation=perturbation)
-        u, ctrl = env.unwrapped, None
-        ctrl = LOSPIDController(env)
+        u, ctrl = env.unwrapped, LOSPIDController(env)
         filt, onboard, raw = [], [], []
         for ep in range(episodes):
             obs, _ = env.reset(seed=100 + ep)
