@@ -263,3 +263,17 @@ def test_level_tables_are_ordered():
     assert level_table("auv_env/Waypoint-v0", "hard") == level_table("waypoint", "hard")
     with pytest.raises(ValueError, match="scenario"):
         level_table("waypoint", "insane")
+
+
+def test_step_flow_interpolates_the_ends_and_is_exact_for_cubics():
+    from auv_env.physics.waves import StepFlow
+
+    def cubic(s):  # a cubic in time and its derivative, per NED axis
+        return (np.array([0.1 + 0.5 * s - 2.0 * s**3, -0.2 + s * s, 0.05 * s]),
+                np.array([0.5 - 6.0 * s * s, 2.0 * s, 0.05]))
+
+    (v0, a0), (v1, a1) = cubic(0.0), cubic(0.2)
+    flow = StepFlow((*v0, *a0), (*v1, *a1), 3.0, 0.2)
+    for s in (0.0, 0.05, 0.13, 0.2):
+        v, a = cubic(s)
+        np.testing.assert_allclose(flow.flow(FLOAT_OPS, 3.0 + s, 0.0, 0.0, 0.0), (*v, *a), atol=1e-12)

@@ -240,32 +240,35 @@ class WaveFlow:
         return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
 
 
-@dataclass(frozen=True)
 class StepFlow:
     """A flow over one control step ``[t0, t0 + dt]``: the cubic Hermite interpolant in time of its ends.
 
     ``start``/``end`` are ``(v_n, v_e, v_d, a_n, a_e, a_d)`` of a flow at the step's start and end (velocity and
-    rate of change along the vehicle's path); the interpolant is uniform in space.
+    rate of change along the vehicle's path); the interpolant is uniform in space. Its power-basis coefficients
+    are formed once, so each RK4 stage costs a few multiply-adds.
     """
 
-    start: tuple[Any, ...]
-    end: tuple[Any, ...]
-    t0: Any
-    dt: float
+    __slots__ = ("coefficients", "t0")
+
+    def __init__(self, start: tuple[Any, ...], end: tuple[Any, ...], t0: Any, dt: float) -> None:
+        self.t0 = t0
+        coefficients = []
+        for i in range(3):  # v(s) = v0 + a0 s + c2 s^2 + c3 s^3 with v(dt) = v1, v'(dt) = a1
+            v0, a0, v1, a1 = start[i], start[i + 3], end[i], end[i + 3]
+            jump = (v1 - v0) / dt
+            c2 = (3.0 * jump - 2.0 * a0 - a1) / dt
+            c3 = (a0 + a1 - 2.0 * jump) / (dt * dt)
+            coefficients.append((v0, a0, c2, c3))
+        self.coefficients = tuple(coefficients)
 
     def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
              zdot: Any = None) -> tuple[Any, ...]:
         """Interpolated velocity at ``t`` and its time derivative."""
-        dt = self.dt
-        u = (t - self.t0) / dt
-        u2 = u * u
-        u3 = u2 * u
-        h00, h10, h01, h11 = 2.0 * u3 - 3.0 * u2 + 1.0, (u3 - 2.0 * u2 + u) * dt, 3.0 * u2 - 2.0 * u3, (u3 - u2) * dt
-        d00, d10, d01, d11 = (6.0 * u2 - 6.0 * u) / dt, 3.0 * u2 - 4.0 * u + 1.0, (6.0 * u - 6.0 * u2) / dt, \
-            3.0 * u2 - 2.0 * u
-        a, b = self.start, self.end
-        velocity = [h00 * a[i] + h10 * a[i + 3] + h01 * b[i] + h11 * b[i + 3] for i in range(3)]
-        rate = [d00 * a[i] + d10 * a[i + 3] + d01 * b[i] + d11 * b[i + 3] for i in range(3)]
+        s = t - self.t0
+        velocity, rate = [], []
+        for c0, c1, c2, c3 in self.coefficients:
+            velocity.append(c0 + s * (c1 + s * (c2 + s * c3)))
+            rate.append(c1 + s * (2.0 * c2 + 3.0 * s * c3))
         return (*velocity, *rate)
 
 
