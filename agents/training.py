@@ -29,12 +29,14 @@ import inspect
 import json
 import math
 import os
+import pickle
 import re
 import signal
 import subprocess
 import sys
 import threading
 import time
+import zipfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
@@ -853,7 +855,11 @@ def _build(plan: _Plan, device: str, verbose: int, log_dir: Path) -> tuple[Any, 
         eval_env = wrap_env(make_eval_env(plan.env_id, plan.stage_kwargs[-1]), algo, config, False)
         cls = _algorithm_class(algo)
         if plan.source:
-            model = cls.load(plan.source[0], env=venv, device=device, tensorboard_log=str(log_dir))
+            try:
+                model = cls.load(plan.source[0], env=venv, device=device, tensorboard_log=str(log_dir))
+            except (ValueError, KeyError, OSError, EOFError, zipfile.BadZipFile, pickle.UnpicklingError) as exc:
+                raise ConfigError(f"--resume {plan.folder}: cannot load {plan.source[0]} "
+                                  f"({type(exc).__name__}: {' '.join(str(exc).split())})") from None
             model.set_random_seed(env_seed)
             buffer = plan.source[0].parent / "replay_buffer.pkl"
             if algo not in ON_POLICY and plan.source[0].name == "model_final.zip" and buffer.exists():
@@ -865,6 +871,9 @@ def _build(plan: _Plan, device: str, verbose: int, log_dir: Path) -> tuple[Any, 
         raise
     except (ValueError, TypeError, KeyError, AssertionError) as exc:
         raise ConfigError(f"{algo} rejects the configuration: {type(exc).__name__}: {' '.join(str(exc).split())}") \
+            from None
+    except (OSError, EOFError, pickle.UnpicklingError) as exc:  # resume: a damaged normaliser or buffer
+        raise ConfigError(f"--resume {plan.folder}: cannot load its saved state ({type(exc).__name__}: {exc})") \
             from None
     return venv, eval_env, model, stage
 

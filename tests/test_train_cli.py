@@ -134,6 +134,11 @@ def test_resume_refuses_what_would_change_the_run(tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("error: ") and named in err[0], (args, err)
     assert _tree(folder) == before and not (tmp_path / "x").exists()
+    # a damaged model is one line too, and is left as it is
+    (folder / "model_final.zip").write_bytes(b"not a zip")
+    assert train_main(["--resume", str(folder), "--timesteps", "192", "--no-progress", "--baselines", "none"]) == 2
+    assert "cannot load" in capsys.readouterr().err
+    (folder / "model_final.zip").write_bytes(before["model_final.zip"])
     # options equal to the run's are honoured (no-ops), and the run goes on
     assert train_main(["--resume", str(folder), "--algo", "ppo", "--seed", "3", "--n-envs", "2",
                        "--eval-episodes", "1", "--hp", "n_steps=32", "--timesteps", "192", "--baselines", "none",
