@@ -295,3 +295,16 @@ def test_level_curriculum(tmp_path):
     with pytest.raises(ConfigError, match="conflicts with the curriculum"):
         load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": curriculum,
                                                              "env_kwargs": {"scenario": "hard"}})
+
+
+def test_throughput_benchmark_runs_a_config():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("ppo_throughput", Path(__file__).parents[1] / "benchmarks" /
+                                                  "ppo_throughput.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    config = load_config("ppo", bench.ENV_ID, overrides={**TINY, "n_envs": 2, "env_kwargs": {"time_limit": 20}})
+    result = bench.train_once(config, seed=0, timesteps=64, episodes=1)
+    assert result["steps"] == 64 and result["fps"] > 0 and 0 <= result["success"] <= 1
+    assert load_config("ppo", bench.ENV_ID, overrides=bench.TODAY)["n_envs"] == 16
