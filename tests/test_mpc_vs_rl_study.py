@@ -1,0 +1,229 @@
+"""The MPC-vs-RL study files and their training script (studies/train_rl_variants.py)."""
+
+import importlib.util
+import json
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from agents.study.spec import load_study, study_from_dict
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ROOT / "studies"
+ENV_IDS = ("auv_env/Waypoint-v0", "auv_env/PathFollowing-v0", "auv_env/DepthHeading-v0", "auv_env/StationKeeping-v0")
+MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-oracle": {"oracle": True},
+               "los-pid": {}}
+
+
+def _load_script():
+    spec = importlib.util.spec_from_file_location("train_rl_variants", STUDIES / "train_rl_variants.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+script = _load_script()
+
+
+def _stub_runs(root):
+    """Every run folder the script plans, as validation sees one (config.yaml + a model file; nothing trained)."""
+    for variant in script.VARIANTS.values():
+        for env_id in ENV_IDS:
+            for seed in script.SEEDS:
+                folder = script.run_folder(root, variant.name, env_id, seed)
+                folder.mkdir(parents=True)
+                config = {"algorithm": variant.algo, "env_id": env_id, "seed": seed,
+                          "hyperparameters": {"env_kwargs": variant.env_overrides}}
+                (folder / "config.yaml").write_text(yaml.safe_dump(config))
+                (folder / "best_model.zip").write_bytes(b"")
+
+
+def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
+    (tmp_path / "studies").mkdir()
+    shutil.copy(STUDIES / "mpc_vs_rl.yaml", tmp_path / "studies")
+    _stub_runs(tmp_path / "runs" / "mpc_vs_rl")
+    study = load_study(tmp_path / "studies" / "mpc_vs_rl.yaml")
+
+    assert [e.id for e in study.envs] == list(ENV_IDS)
+    assert [s.name for s in study.scenarios] == ["nominal", "moderate", "hard", "extreme"]
+    assert study.episodes >= 100 and study.oracle == "nmpc-oracle"
+    by_name = {c.name: c for c in study.controllers}
+    for name, options in MODEL_BASED.items():
+        assert by_name[name].kind == ("pid" if name == "los-pid" else "mpc") and by_name[name].options == options
+    assert by_name["nmpc-oracle"].is_oracle and not by_name["nmpc"].is_oracle
+    # one entry per run folder, bound to its run's task, named <variant>.<task>.s<seed>
+    policies = [c for c in study.controllers if c.kind == "policy"]
+    expected = {str(script.run_folder(tmp_path / "runs" / "mpc_vs_rl", v, e, s).resolve()):
+                (script.controller_name(v, e, s), e) for v in script.VARIANTS for e in ENV_IDS for s in script.SEEDS}
+    assert len(policies) == len(expected) == 5 * 4 * 5
+    for c in policies:
+        name, env_id = expected[c.path]
+        assert c.name == name and c.envs == (env_id.split("/")[-1],)
+    # the sweeps of the issue, with env keywords that exist
+    assert {s.stressor for s in study.sweeps} == {"current.mean_speed", "mismatch", "loads", "navigation"}
+    for sweep in study.sweeps:
+        assert sweep.scenario == "nominal" and len(sweep.values) >= 4
+    # compare: same task and training seed
+    pairs = set(study.compare)
+    for a, b in script.COMPARE:
+        for env_id in ENV_IDS:
+            for seed in script.SEEDS:
+                assert (script.controller_name(a, env_id, seed), script.controller_name(b, env_id, seed)) in pairs
+    # the file's RL part is what --print-study generates
+    generated = yaml.safe_load(script.study_entries(tuple(script.VARIANTS), ENV_IDS, script.SEEDS,
+                                                    script.DEFAULT_ROOT, STUDIES))
+    shipped = yaml.safe_load((STUDIES / "mpc_vs_rl.yaml").read_text())
+    assert [c for c in shipped["controllers"] if "path" in c] == generated["controllers"]
+    assert all(pair in shipped["compare"] for pair in generated["compare"])
+    # every cell gets each task's 4 model-based controllers and 25 policies
+    cells = study.cells()
+    assert len(cells) == 4 * (4 + sum(len(s.values) for s in study.sweeps)) * (4 + 25)
+
+
+def test_full_study_names_the_missing_run_folder():
+    with pytest.raises(ValueError, match=r"controllers\[4\]\.path.*ppo_nominal/Waypoint-v0/seed0"):
+        study_from_dict(yaml.safe_load((STUDIES / "mpc_vs_rl.yaml").read_text()), "mpc_vs_rl.yaml",
+                        STUDIES / "nowhere")
+
+
+def test_quick_study_has_the_full_structure_at_ci_size():
+    quick, full = (yaml.safe_load((STUDIES / n).read_text()) for n in ("mpc_vs_rl_quick.yaml", "mpc_vs_rl.yaml"))
+    study = load_study(STUDIES / "mpc_vs_rl_quick.yaml")
+    assert [c["name"] for c in quick["controllers"]] == [c["name"] for c in full["controllers"] if "path" not in c]
+    assert [s["stressor"] for s in quick["sweeps"]] == [s["stressor"] for s in full["sweeps"]]
+    assert set(quick["scenarios"]) < set(full["scenarios"]) and {e.name for e in study.envs} == {
+        "StationKeeping-v0", "PathFollowing-v0"}
+    assert study.oracle == "nmpc-oracle" and len(study.tasks()) <= 200
+
+
+def _run_script(args, capsys):
+    code = script.main([str(a) for a in args])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_dry_run_lists_every_training_command(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run_script(["--dry-run", "--root", "r"], capsys)
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert len(lines) == 5 * 4 * 5
+    seen = set()
+    for line in lines:
+        argv = shlex.split(line)
+        assert argv[:2] == ["python", str(ROOT / "train.py")] and "--no-progress" in argv
+        opt = dict(zip(argv[2::2], argv[3::2]))
+        variant = Path(opt["--run-dir"]).parts[1]
+        v = script.VARIANTS[variant]
+        assert opt["--algo"] == v.algo and opt["--timesteps"] == str(2_000_000 if v.algo != "sac" else 300_000)
+        assert opt["--run-dir"] == f"r/{variant}/{opt['--env'].split('/')[-1]}/seed{opt['--seed']}"
+        assert " ".join(v.env_args) in line
+        seen.add((variant, opt["--env"], int(opt["--seed"])))
+    assert seen == {(v, e, s) for v in script.VARIANTS for e in ENV_IDS for s in range(5)}
+    assert not (tmp_path / "r").exists()  # a dry run writes nothing
+
+    code, out, _ = _run_script(["--dry-run", "--root", "r", "--variants", "sac,ppo_memory", "--envs",
+                                "DepthHeading,auv_env/Waypoint-v0", "--seeds", "1-2", "--timesteps", "1000"], capsys)
+    argv = [shlex.split(line) for line in out.splitlines()]
+    assert code == 0 and len(argv) == 2 * 2 * 2
+    assert [a[a.index("--algo") + 1] for a in argv] == ["sac"] * 4 + ["recurrent_ppo"] * 4
+    assert {a[a.index("--timesteps") + 1] for a in argv} == {"1000"}
+    assert {a[a.index("--seed") + 1] for a in argv} == {"1", "2"}
+
+
+@pytest.mark.parametrize("args, named", [
+    (["--variants", "ppo_nominal,dqn"], "--variants"),
+    (["--variants", "sac,sac"], "--variants"),
+    (["--envs", "Pendulum"], "--envs"),
+    (["--seeds", "x"], "--seeds"),
+    (["--seeds", "3-1"], "--seeds"),
+    (["--seeds", "0,0"], "--seeds"),
+    (["--seeds", "-1"], "--seeds"),
+    (["--timesteps", "0"], "--timesteps"),
+    (["--timesteps", "1e6"], "--timesteps"),
+    (["--jobs", "0"], "--jobs"),
+    (["--eval-episodes", "-2"], "--eval-episodes"),
+    (["--baselines", "lqr"], "--baselines"),
+    (["--bogus"], "--bogus"),
+])
+def test_bad_arguments_are_one_line_and_exit_2(args, named, tmp_path, capsys):
+    code, out, err = _run_script([*args, "--root", tmp_path / "r", "--dry-run"], capsys)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("error: ") and named in err
+    assert not (tmp_path / "r").exists()
+
+
+def test_command_line_exit_status(tmp_path):
+    proc = subprocess.run([sys.executable, str(STUDIES / "train_rl_variants.py"), "--seeds", "a", "--root",
+                           str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.startswith("error: --seeds") and "Traceback" not in proc.stderr
+
+
+def test_unfinished_or_foreign_folders_are_refused(tmp_path, capsys):
+    args = ["--variants", "ppo_rand", "--envs", "Waypoint", "--seeds", "0", "--root", tmp_path, "--dry-run"]
+    folder = script.run_folder(tmp_path, "ppo_rand", "auv_env/Waypoint-v0", 0)
+    folder.mkdir(parents=True)
+    (folder / "notes.txt").write_text("mine")
+    code, _, err = _run_script(args, capsys)
+    assert code == 2 and "no readable meta.json" in err
+    (folder / "notes.txt").unlink()
+    (folder / "meta.json").write_text(json.dumps({"status": "interrupted", "timesteps": 5000}))
+    (folder / "config.yaml").write_text(yaml.safe_dump({"algorithm": "ppo", "env_id": "auv_env/Waypoint-v0", "seed": 0,
+                                                        "hyperparameters": {"n_timesteps": 2_000_000}}))
+    code, _, err = _run_script(args, capsys)
+    assert code == 2 and "5000 of 2000000" in err and "--resume" in err
+    code, _, err = _run_script([*args, "--resume"], capsys)  # nothing saved to resume from
+    assert code == 2 and "no model or checkpoint" in err
+    assert sorted(p.name for p in folder.iterdir()) == ["config.yaml", "meta.json"]
+
+
+@pytest.mark.slow  # ~60-90 s on 2 busy cores: trains a 4096-step PPO and runs the quick study with it
+def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, capsys, monkeypatch):
+    from agents.study.__main__ import main as study_main
+    from agents.study.store import Store
+
+    monkeypatch.chdir(tmp_path)
+    root = tmp_path / "runs"
+    one = ["--variants", "ppo_nominal", "--envs", "StationKeeping", "--seeds", "0", "--root", root]
+    code, out, err = _run_script([*one, "--timesteps", 4096, "--eval-episodes", 1], capsys)
+    assert code == 0, err
+    run = script.run_folder(root, "ppo_nominal", "auv_env/StationKeeping-v0", 0)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["algorithm"] == "ppo" and config["seed"] == 0
+    env_kwargs = config["hyperparameters"]["env_kwargs"]
+    assert env_kwargs.get("randomization") is None and env_kwargs.get("perturbation") is None  # the nominal plant
+    assert json.loads((run / "meta.json").read_text())["status"] == "complete"
+    # finished: skipped; more steps: only with --resume
+    code, out, _ = _run_script([*one, "--timesteps", 4096, "--dry-run"], capsys)
+    assert code == 0 and out.startswith("# finished (4096 steps)")
+    code, _, err = _run_script([*one, "--timesteps", 8192, "--dry-run"], capsys)
+    assert code == 2 and "--resume" in err
+    code, out, _ = _run_script([*one, "--timesteps", 8192, "--dry-run", "--resume"], capsys)
+    assert code == 0 and f"--resume {run.relative_to(tmp_path)} --timesteps 8192" in out
+
+    data = yaml.safe_load((STUDIES / "mpc_vs_rl_quick.yaml").read_text())
+    data["controllers"].append({"name": "ppo-nominal.StationKeeping.s0", "path": str(run)})
+    data["compare"].append(["ppo-nominal.StationKeeping.s0", "nmpc"])
+    study_file = tmp_path / "quick.yaml"
+    study_file.write_text(yaml.safe_dump(data))
+    total = len(study_from_dict(data).tasks())
+    out_dir = tmp_path / "study"
+    assert study_main([str(study_file), "--out", str(out_dir), "--workers", "2", "--no-progress"]) == 0
+    assert study_main(["report", str(out_dir)]) == 0
+    store = Store(out_dir)
+    try:
+        rows = store.rows()
+    finally:
+        store.close()
+    assert len(rows) == total
+    assert {r["env"] for r in rows if r["controller"].startswith("ppo")} == {"StationKeeping-v0"}
+    report = (out_dir / "report.md").read_text()
+    for text in ("## StationKeeping-v0", "## PathFollowing-v0", "normalised to the oracle `nmpc-oracle`",
+                 "Sweep `navigation-noise`", "| ppo-nominal.StationKeeping.s0 | nmpc |"):
+        assert text in report
