@@ -357,7 +357,7 @@ def _step_function(substeps: int, smooth_abs: float | None) -> Any:
 
 
 @functools.lru_cache(maxsize=8)
-def _step_jacobian(substeps: int, smooth_abs: float | None) -> Any:
+def _step_jacobian(substeps: int, smooth_abs: float | None, jit: bool) -> Any:
     """The step and its Jacobians with respect to state, coefficients, disturbance and current.
 
     Compiled once per process when a C compiler exists.
@@ -370,7 +370,7 @@ def _step_jacobian(substeps: int, smooth_abs: float | None) -> Any:
     nxt = step(sj, uj, hj, tj, dj, cj, vj)
     return ca.Function("oe_step_jac", [sj, uj, hj, tj, dj, cj, vj],
                        [nxt, ca.jacobian(nxt, sj), ca.jacobian(nxt, tj), ca.jacobian(nxt, dj), ca.jacobian(nxt, cj)],
-                       _jit_options())
+                       _jit_options() if jit else {})
 
 
 def _jit_options() -> dict[str, Any]:
@@ -387,7 +387,8 @@ def _jit_options() -> dict[str, Any]:
 def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: CoefficientSet | None = None, *,
                  segment_duration: float = 3.0, disturbance: str | None = "ramp", current: bool = False,
                  sigma: Mapping[str, float] | None = None, max_substep: float = 0.05, passes: int = 2,
-                 smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100) -> Identification:
+                 smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100,
+                 jit: bool | None = None) -> Identification:
     """Output-error identification by multiple shooting over segments (module docstring).
 
     Args:
@@ -407,6 +408,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             the block-arrow structure - segment unknowns eliminated by a Schur complement) or ``"ipopt"`` (the
             same problem handed to IPOPT with the exact Hessian: the reference, several times slower).
         max_iter: Iteration limit per pass.
+        jit: Compile the step and its Jacobian to C (CasADi's JIT with gcc; ~20 s once per process, then ~6x
+            faster). Default: for logs of more than 1500 samples, when a compiler exists.
 
     Returns:
         The estimate with its Gauss-Newton covariance (scaled by the reduced chi-square);
@@ -494,7 +497,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
 
     if solver == "gauss-newton":
         # forward sensitivities, step by step over all segments at once: J_{k+1} = A_k J_k + B_k
-        stepj = _step_jacobian(substeps, smooth_abs).map(G)
+        use_jit = (n > 1500) if jit is None else bool(jit)
+        stepj = _step_jacobian(substeps, smooth_abs, use_jit and bool(_jit_options())).map(G)
         veh = np.tile(_vehicle_vector(vehicle)[:, None], (1, G))
         m = 6 * (K + 1)
         U3, H3, D3 = U.reshape(3, G, K), H.reshape(1, G, K), Dk.reshape(1, G, K)
@@ -583,10 +587,14 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                         Dv_n = Dv + dl[:, 6]
                     elif disturbance == "ramp":
                         Dv_n = Dv + np.concatenate([dl[:, 6], dl[:, 7]])
-                    r_n, _ = evaluate(pv_n, S_n, Dv_n, Cv_n, want_jac=False)
-                    cost_n = 0.5 * float(np.sum(r_n * r_n))
-                    if np.isfinite(cost_n) and cost_n <= cost:
-                        break
+                    # every coefficient keeps the sign of the start (p > 0) and a step at most halves/doubles it
+                    # (a damping term of the wrong sign makes the simulation blow up)
+                    if np.all(pv_n > 0.5 * pv) and np.all(pv_n < 2.0 * pv + 0.5):
+                        with np.errstate(over="ignore", invalid="ignore"):
+                            r_n, _ = evaluate(pv_n, S_n, Dv_n, Cv_n, want_jac=False)
+                            cost_n = 0.5 * float(np.sum(r_n * r_n))
+                        if np.isfinite(cost_n) and cost_n <= cost:
+                            break
                     lam *= 4.0
                     if lam > 1e12:
                         return pv, S, Dv, Cv, {"status": "stalled", "iterations": it}

@@ -1,0 +1,139 @@
+"""Trajectory identification (auv_env.identification): log format, equation and output error, identifiability."""
+
+import numpy as np
+import pytest
+
+import coefficients
+from auv_env import identification as idn
+from auv_env.physics.thrusters import ThrusterLayout
+from coefficients.__main__ import main as cli
+
+HYDRO = coefficients.HYDRODYNAMIC_NAMES
+
+
+@pytest.fixture(scope="module")
+def clean_log():
+    truth = idn.random_vehicle(3)
+    return truth, idn.exciting_rollout(truth, duration=60.0, dt=0.2, seed=2, substeps=4, **idn.STUDY_EXCITATION)
+
+
+def test_output_error_recovers_a_noise_free_log(clean_log):
+    truth, log = clean_log
+    result = idn.output_error(log, truth, start=coefficients.load("hong2022"), disturbance=None)
+    for n in HYDRO:
+        assert result.values[n] == pytest.approx(getattr(truth, n), rel=1e-3), n
+    assert result.method == "output-error" and result.extra["solver"] == "gauss-newton"
+
+
+@pytest.mark.slow
+def test_gauss_newton_equals_ipopt():
+    # the fast route (Schur-complement Gauss-Newton) and IPOPT solve the same problem (about 25 s)
+    truth = idn.random_vehicle(3)
+    log = idn.exciting_rollout(truth, duration=30.0, dt=0.2, seed=2, substeps=4, disturbance=idn.STUDY_DISTURBANCE,
+                               **idn.STUDY_EXCITATION)
+    noisy = idn.add_navigation_noise(log, np.random.default_rng(1))
+    a = idn.output_error(noisy, truth, disturbance="segment")
+    b = idn.output_error(noisy, truth, disturbance="segment", solver="ipopt")
+    for n in HYDRO:
+        assert a.values[n] == pytest.approx(b.values[n], rel=1e-3), n
+        assert a.std[n] == pytest.approx(b.std[n], rel=1e-2), n
+
+
+def test_log_round_trip_irregular_steps_missing_samples_and_thrusters(tmp_path):
+    truth = coefficients.load("hong2022")
+    log = idn.exciting_rollout(truth, duration=120.0, dt=0.02, seed=0)
+    rng = np.random.default_rng(0)
+    keep = np.sort(np.concatenate([[0], 1 + np.flatnonzero(rng.random(len(log["time"]) - 1) > 0.1)]))
+    gappy = {k: v[keep].copy() for k, v in log.items()}  # 10 % of the rows missing: irregular steps
+    for k in list(gappy):
+        if k.startswith("tau"):
+            gappy[k] = log[k][keep]  # inputs act until the next logged row: hold them over the dropped rows
+    gappy["v"][rng.choice(len(keep), 30, replace=False)] = np.nan  # blank cells
+    idn.save_log(gappy, tmp_path / "log.csv")
+    back = idn.load_log(tmp_path / "log.csv")
+    assert np.array_equal(np.isnan(back["v"]), np.isnan(gappy["v"]))
+    assert np.allclose(back["time"], gappy["time"], rtol=0, atol=0)
+    # per-thruster forces instead of the wrench
+    layout = ThrusterLayout.default()
+    forces = np.column_stack([gappy[c] for c in idn.TAU_COLUMNS]) @ np.linalg.pinv(layout.allocation_matrix).T
+    header = ["time", *idn.MEASURED, *(f"thrust_{j}" for j in range(forces.shape[1]))]
+    rows = np.column_stack([gappy["time"], *(gappy[c] for c in idn.MEASURED), forces])
+    text = ",".join(header) + "\n" + "\n".join(",".join("" if np.isnan(x) else repr(float(x)) for x in r)
+                                               for r in rows)
+    (tmp_path / "thrust.csv").write_text(text + "\n")
+    thrust = idn.load_log(tmp_path / "thrust.csv")
+    for c in idn.TAU_COLUMNS:
+        assert np.allclose(thrust[c], gappy[c], atol=1e-9)
+    result = idn.equation_error(thrust, truth)
+    for n in HYDRO:  # only samples with both neighbours present enter; the irregular steps are exact
+        assert result.values[n] == pytest.approx(getattr(truth, n), rel=0.02), n
+    with pytest.raises(idn.LogError, match="exists"):
+        idn.save_log(gappy, tmp_path / "log.csv")
+
+
+@pytest.mark.parametrize("edit,match", [
+    (lambda lines: lines.__setitem__(5, ",".join(c if j != 5 else "abc" for j, c in enumerate(lines[5].split(",")))),
+     r"log\.csv line 6 column 'u': expected a number, got 'abc'"),
+    (lambda lines: lines.__setitem__(5, ",".join(c if j != 6 else "inf" for j, c in enumerate(lines[5].split(",")))),
+     r"line 6 column 'v': non-finite"),
+    (lambda lines: lines.__setitem__(5, "x," + lines[5].split(",", 1)[1]), r"log\.csv line 6 column 'time'"),
+    (lambda lines: lines.__setitem__(7, lines[3]), r"line 8 column 'time': not increasing"),
+    (lambda lines: lines.__setitem__(0, lines[0].replace("tau_Z", "tau_z")), r"no input columns"),
+    (lambda lines: lines.__setitem__(0, lines[0].replace(",v,", ",vel,")), r"lacks column\(s\) \['v'\]"),
+])
+def test_log_errors_name_file_line_and_column(tmp_path, edit, match):
+    log = idn.exciting_rollout("hong2022", duration=4.0, dt=0.2, seed=0)
+    idn.save_log(log, tmp_path / "log.csv")
+    lines = (tmp_path / "log.csv").read_text().splitlines()
+    edit(lines)
+    (tmp_path / "log.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(idn.LogError, match=match):
+        idn.load_log(tmp_path / "log.csv")
+
+
+def test_undetermined_coefficients_are_named(tmp_path, capsys):
+    # no yaw excitation: the vehicle hardly turns, so the sway and yaw terms are not determined by a noisy log
+    hong = coefficients.load("hong2022")
+    flat = idn.add_navigation_noise(idn.exciting_rollout(hong, duration=60.0, dt=0.2, seed=0, substeps=4,
+                                                         yaw_amplitude=0.0), np.random.default_rng(0))
+    excited = idn.add_navigation_noise(idn.exciting_rollout(hong, duration=60.0, dt=0.2, seed=0, substeps=4,
+                                                            **idn.STUDY_EXCITATION), np.random.default_rng(0))
+    bad = idn.output_error(flat, hong, disturbance=None)
+    good = idn.output_error(excited, hong, disturbance=None)
+    assert {"Y_v", "Y_vv", "N_r"} <= set(bad.identifiability.undetermined())
+    assert not {"Y_v", "Y_vv", "N_r"} & set(good.identifiability.undetermined())
+    assert bad.condition_number > 3 * good.condition_number
+    idn.save_log(flat, tmp_path / "flat.csv")
+    args = ["identify", str(tmp_path / "flat.csv"), "--method", "output-error", "--disturbance", "none"]
+    assert cli([*args, "-o", str(tmp_path / "a.toml")]) == 0
+    assert "WARNING: the log does not determine" in capsys.readouterr().out
+    assert cli([*args, "-o", str(tmp_path / "b.toml"), "--strict"]) == 2
+    assert "does not determine" in capsys.readouterr().err and not (tmp_path / "b.toml").exists()
+
+
+def test_cli_output_error_on_a_log(tmp_path, capsys):
+    truth = idn.random_vehicle(5)
+    log = idn.exciting_rollout(truth, duration=60.0, dt=0.2, seed=4, substeps=4, **idn.STUDY_EXCITATION)
+    idn.save_log(log, tmp_path / "log.csv")
+    truth.to_toml(tmp_path / "vehicle.toml")
+    assert cli(["identify", str(tmp_path / "log.csv"), "--method", "output-error", "--disturbance", "none",
+                "--set", str(tmp_path / "vehicle.toml"), "--start", "hong2022", "-o", str(tmp_path / "id.toml")]) == 0
+    assert "method: output-error" in capsys.readouterr().out
+    got = coefficients.load(tmp_path / "id.toml")
+    assert got.uncertainty is not None
+    for n in HYDRO:
+        assert getattr(got, n) == pytest.approx(getattr(truth, n), rel=1e-3), n
+
+
+@pytest.mark.slow
+def test_noisy_ten_minute_logs_output_error_calibrated_equation_error_biased():
+    # two draws of the study (python -m auv_env.identification --draws 20 runs all 20; about 40 s each here)
+    draws = [idn.study_draw(i) for i in range(2)]
+    z = np.array([[d["output-error"][n]["z"] for n in HYDRO] for d in draws])
+    oe = np.array([[d["output-error"][n]["rel_error"] for n in HYDRO] for d in draws])
+    ee = np.array([[d["equation-error"][n]["rel_error"] for n in HYDRO] for d in draws])
+    assert np.mean(np.abs(z) <= 1.96) >= 0.8
+    assert np.all(np.abs(z) < 4.0)
+    rel_std = np.array([[d["output-error"][n]["std"] / abs(d["truth"][n]) for n in HYDRO] for d in draws])
+    assert np.all(np.abs(oe)[rel_std < 0.02] < 0.05)  # the well-determined coefficients within 5 %
+    assert np.median(np.abs(ee)) > 5 * np.median(np.abs(oe))  # errors in variables bias equation error
