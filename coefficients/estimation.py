@@ -41,6 +41,7 @@ from coefficients.campaign import (
 from coefficients.schema import HYDRODYNAMIC_NAMES, CoefficientError, CoefficientSet, Uncertainty
 
 METHODS = ("combined", "paper")
+ERROR_MODELS = ("runs", "independent")
 AXIS_MODES = {"x": "surge", "y": "sway", "z": "heave", "yaw": "yaw"}
 
 
@@ -141,7 +142,7 @@ def least_squares(A: np.ndarray, y: np.ndarray, names: Sequence[str], source: st
 
 
 def run_blocks_fit(blocks: Sequence[tuple[np.ndarray, np.ndarray, float, bool]], names: Sequence[str],
-                   source: str) -> Fit:
+                   source: str, error_model: str = "runs") -> Fit:
     """Weighted least squares over blocks of rows, with the error model of a real tank.
 
     Each block is ``(A, y, sigma, is_run)``. Steady-test points (``is_run`` False) are independent with noise
@@ -150,7 +151,13 @@ def run_blocks_fit(blocks: Sequence[tuple[np.ndarray, np.ndarray, float, bool]],
     first pass, each run's residuals give its lag-one autocorrelation ``rho`` and the run is prewhitened as
     AR(1) (Prais-Winsten, ``x_t - rho x_{t-1}``) and reweighted by its innovation level before the final fit.
     With white noise ``rho`` is ~0 and this is the plain weighted fit. Covariance: reduced chi-square.
+    ``error_model="independent"`` treats every row as independent (no offsets, no prewhitening): the model
+    before issue 14, kept for comparison.
     """
+    if error_model not in ERROR_MODELS:
+        raise CoefficientError(f"unknown error model {error_model!r}; choose from {list(ERROR_MODELS)}")
+    if error_model == "independent":
+        blocks = [(A, y, s, False) for A, y, s, _ in blocks]
     p = len(names)
     runs = [i for i, b in enumerate(blocks) if b[3]]
     offset_col = {i: p + k for k, i in enumerate(runs)}
@@ -272,11 +279,11 @@ def pmm_regressors(run: PMMRun) -> np.ndarray:
     return np.column_stack([acceleration, velocity, velocity * np.abs(velocity)])
 
 
-def fit_pmm_time_domain(runs: Sequence[PMMRun]) -> Fit:
+def fit_pmm_time_domain(runs: Sequence[PMMRun], error_model: str = "runs") -> Fit:
     """Least squares of the load time series on the motion regressors, over all runs of one mode."""
     mode = runs[0].mode
     blocks = [(pmm_regressors(r), r.load, _floor(harmonic_fit(r).noise_rms, r.load), True) for r in runs]
-    return run_blocks_fit(blocks, PMM_COEFFICIENTS[mode], f"pmm {mode} time domain ({len(runs)} runs)")
+    return run_blocks_fit(blocks, PMM_COEFFICIENTS[mode], f"pmm {mode} time domain ({len(runs)} runs)", error_model)
 
 
 def _floor(noise: float, signal: np.ndarray) -> float:
@@ -285,7 +292,7 @@ def _floor(noise: float, signal: np.ndarray) -> float:
 
 
 # -- combined per-axis fit ------------------------------------------------------------------------------
-def combined_axis_fit(campaign: Campaign, axis: str) -> Fit | None:
+def combined_axis_fit(campaign: Campaign, axis: str, error_model: str = "runs") -> Fit | None:
     """Weighted least squares over every test on ``axis`` (``x``, ``y``, ``z`` or ``yaw``).
 
     Columns (acceleration, linear, quadratic). Columns no test excites (e.g. added mass with towing only)
@@ -321,7 +328,7 @@ def combined_axis_fit(campaign: Campaign, axis: str) -> Fit | None:
     A = np.vstack([b[0] for b in blocks])
     keep = [j for j in range(3) if np.any(A[:, j] != 0.0)]
     return run_blocks_fit([(b[0][:, keep], b[1], b[2], b[3]) for b in blocks], tuple(names[j] for j in keep),
-                          f"combined {axis}: " + ", ".join(sources))
+                          f"combined {axis}: " + ", ".join(sources), error_model)
 
 
 # -- the whole estimate -----------------------------------------------------------------------------------
@@ -420,7 +427,7 @@ def plausibility(result: CoefficientSet | None, report: EstimationReport) -> lis
 
 
 def estimate(campaign: Campaign, prior: CoefficientSet | None = None, method: str = "combined",
-             name: str | None = None) -> tuple[CoefficientSet, EstimationReport]:
+             name: str | None = None, error_model: str = "runs") -> tuple[CoefficientSet, EstimationReport]:
     """Estimate a coefficient set from a campaign.
 
     Args:
@@ -428,6 +435,8 @@ def estimate(campaign: Campaign, prior: CoefficientSet | None = None, method: st
         prior: Supplies coefficients no test determines (and width/height if the campaign lacks them).
         method: ``"combined"`` or ``"paper"`` (module docstring).
         name: Name of the new set (default: the campaign's vehicle name).
+        error_model: ``"runs"`` (default: per-run offsets and AR(1) prewhitening, :func:`run_blocks_fit`) or
+            ``"independent"`` (every sample independent; the model before issue 14, for comparison).
 
     Raises:
         CoefficientError: coefficients no test determines and no prior, or an invalid result.
@@ -456,11 +465,11 @@ def estimate(campaign: Campaign, prior: CoefficientSet | None = None, method: st
             report.harmonics[mode] = harmonics
             report.fits[added.source] = added
             report.fits[linear.source] = linear
-            report.fits[f"pmm {mode} time domain"] = fit_pmm_time_domain(runs)
+            report.fits[f"pmm {mode} time domain"] = fit_pmm_time_domain(runs, error_model)
 
     if method == "combined":
         for axis in AXIS_MODES:
-            fit = combined_axis_fit(campaign, axis)
+            fit = combined_axis_fit(campaign, axis, error_model)
             if fit is not None:
                 report.fits[fit.source] = fit
                 take(fit, fit.names)
