@@ -224,7 +224,7 @@ class NMPC:
         start = time.perf_counter()
         self._build_stage_functions()
         if config.solver == "ipopt":
-            self._build_ipopt()
+            self.solver = None  # the NLP is built at the first solve (a cost-only user never pays for it)
         elif config.qp_solver == "hpipm":
             self._build_sparse_qp()
         else:
@@ -508,6 +508,8 @@ class NMPC:
         self.solver = ca.nlpsol("auv_mpc_ipopt", "ipopt", nlp, opts)
 
     def _solve_ipopt(self, x0: np.ndarray, P: np.ndarray, warm: dict | None) -> tuple[dict, bool]:
+        if self.solver is None:
+            self._build_ipopt()
         args = {"p": np.concatenate([x0, P.T.reshape(-1)]), "lbx": self.lbw, "ubx": self.ubw, "lbg": self.lbg,
                 "ubg": self.ubg}
         if warm is not None and "w" in warm:

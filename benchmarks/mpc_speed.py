@@ -156,7 +156,7 @@ def closed_loop(task: str, steps: int, horizon: int, route: str, episodes: int, 
     scorer = MPCController(env, horizon=horizon, solver="ipopt")  # cost functions only (never solved)
     recorder = CostRecorder(controller, scorer)
     result = run_episodes(recorder, env, episodes, seed)
-    times = np.concatenate([np.asarray(t, dtype=float) for t in result["solve_times"]])
+    times = np.asarray(controller.stats["solve_times"], dtype=float)
     rows = result["rows"]
     return {"build_s": build, "median_ms": float(np.median(times)) * 1e3,
             "p90_ms": float(np.quantile(times, 0.9)) * 1e3, "max_ms": float(times.max()) * 1e3,
