@@ -121,7 +121,6 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
     task_class: ClassVar[type[Task]] = Task
-    default_current: ClassVar[Any] = None
     default_max_episode_steps: ClassVar[int] = 300
     #: Most recent states kept for rendering (the track drawn in a frame).
     render_history: ClassVar[int] = 5000
@@ -460,8 +459,7 @@ class DepthHeadingEnv(AUVEnv):
 class StationKeepingEnv(AUVEnv):
     """StationKeeping (the documentation is composed below)."""
 
-    task_class = StationKeepingTask
-    default_current: ClassVar[Any] = "gauss_markov"
+    task_class = StationKeepingTask  # its default current (Gauss-Markov) is the nominal level's entry
     default_max_episode_steps = 600
 
 
