@@ -15,6 +15,9 @@ issue's two criteria:
 * bites: at ``extreme`` the nominal-model NMPC has success <= 80 % or a task error >= 3x its nominal value.
 
 The MPC is the default controller (nominal coefficients, navigation filter when the level has navigation).
+
+``--ablation LEVEL`` instead runs each of the level's entries alone on the nominal env (one stressor, or the task
+tightness options together), to show which stressors bite and by how much.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import numpy as np
 
 import auv_env
 from agents.evaluate import make_controller, run_episodes
-from auv_env.scenarios import LEVELS
+from auv_env.scenarios import LEVELS, STRESSOR_KEYS, level_table
 
 TASK_IDS = {"waypoint": "auv_env/Waypoint-v0", "path_following": "auv_env/PathFollowing-v0",
             "depth_heading": "auv_env/DepthHeading-v0", "station_keeping": "auv_env/StationKeeping-v0"}
@@ -45,9 +48,9 @@ def task_error(task: str, row: dict, time_limit_s: float) -> float:
     return float(row[TASK_ERROR[task]])
 
 
-def run_cell(controller: str, task: str, level: str, episodes: int, seed: int) -> dict:
-    """Success rate, mean task error and failures of one (controller, task, level) cell."""
-    env = auv_env.make(TASK_IDS[task], scenario=level)
+def run_cell(controller: str, task: str, level: str, episodes: int, seed: int, **kwargs: object) -> dict:
+    """Success rate, mean task error and failures of one (controller, task, level) cell (``kwargs``: env keywords)."""
+    env = auv_env.make(TASK_IDS[task], scenario=level, **kwargs)
     ctrl = make_controller(controller, env)
     start = time.perf_counter()
     rows = run_episodes(ctrl, env, episodes, seed)["rows"]
@@ -90,12 +93,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--levels", default=",".join(LEVELS))
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", help="write the cells to this JSON file")
+    parser.add_argument("--ablation", choices=LEVELS[1:], help="each entry of this level alone (see above)")
     args = parser.parse_args(argv)
     tasks, levels = args.tasks.split(","), args.levels.split(",")
     bad = [t for t in tasks if t not in TASK_IDS] + [lv for lv in levels if lv not in LEVELS]
     if bad or args.episodes < 1:
         print(f"error: unknown task/level {bad} or --episodes < 1", file=sys.stderr)
         return 2
+    if args.ablation:
+        return ablation(args)
     cells = []
     print("| task | controller | " + " | ".join(levels) + " |")
     print("| --- | --- |" + " --- |" * len(levels))
@@ -112,6 +118,29 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         with open(args.json, "x") as fh:
             json.dump({"cells": cells, "problems": problems}, fh, indent=1)
+    return 0
+
+
+def ablation(args: argparse.Namespace) -> int:
+    """Each stressor of the level alone, then the task options alone, against nominal (same seeds)."""
+    tasks = args.tasks.split(",")
+    print("| task | controller | nominal | " + " | ".join(STRESSOR_KEYS) + " | tightness |")
+    print("| --- | --- |" + " --- |" * (len(STRESSOR_KEYS) + 2))
+    for task in tasks:
+        table = level_table(task, args.ablation)
+        nominal = level_table(task, "nominal")
+        tight = {k: v for k, v in table.items() if k not in STRESSOR_KEYS}
+        for ctrl in args.controllers.split(","):
+            row = [run_cell(ctrl, task, "nominal", args.episodes, args.seed)]
+            for key in STRESSOR_KEYS:
+                if table[key] == nominal[key]:
+                    row.append(None)
+                    continue
+                row.append(run_cell(ctrl, task, "nominal", args.episodes, args.seed, **{key: table[key]}))
+            row.append(run_cell(ctrl, task, "nominal", args.episodes, args.seed, **tight) if tight else None)
+            text = " | ".join("-" if c is None else f"{c['success']:.0%} / {c['error']:.2f}" for c in row)
+            print(f"| {task} | {ctrl} | {text} |", flush=True)
+    print(f"\ncells: success / task error with one entry of level {args.ablation!r} on; {args.episodes} episodes each")
     return 0
 
 
