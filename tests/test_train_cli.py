@@ -194,9 +194,23 @@ def _wait_for(predicate, timeout, proc):
     return False
 
 
-@pytest.mark.slow  # a subprocess (torch import, training until the first checkpoint): ~15-20 s each
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
-def test_signal_saves_the_run_and_resume_loses_nothing(tmp_path, signum):
+def test_ctrl_c_and_sigterm_become_a_stop_request():
+    from agents.training import _StopRequest
+
+    previous = signal.getsignal(signal.SIGINT)
+    with _StopRequest() as stop:
+        os.kill(os.getpid(), signal.SIGINT)  # no KeyboardInterrupt: training stops at the next step instead
+        time.sleep(0.01)
+        assert stop.signum == signal.SIGINT
+        with pytest.raises(KeyboardInterrupt):  # a second one stops at once
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.01)
+    assert signal.getsignal(signal.SIGINT) is previous
+
+
+@pytest.mark.slow  # a subprocess (torch import, training until the first checkpoint): ~15-20 s
+def test_sigterm_saves_the_run_and_resume_loses_nothing(tmp_path):
+    signum = signal.SIGTERM
     folder = tmp_path / "run"
     cmd = [sys.executable, str(ROOT / "train.py"), "--run-dir", str(folder), "--timesteps", "1000000", *TINY,
            "--hp", "eval_freq=256", "--hp", "env_kwargs={time_limit: 40}"]
