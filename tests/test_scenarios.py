@@ -194,3 +194,26 @@ def test_waves_evaluated_twice_per_step_stay_close_to_every_stage():
         fast.step(action)
         worst = max(worst, float(np.max(np.abs(exact.state[4:] - fast.state[4:]))))
     assert worst < 0.01 * orbital
+
+
+def test_copies_continue_identically_with_every_stressor():
+    import copy
+    import pickle
+
+    env = gym.make("auv_env/StationKeeping-v0", **EVERYTHING)
+    env.reset(seed=3)
+    for _ in range(130):  # past the first refill of both noise blocks
+        env.step(np.zeros(3))
+    twins = [copy.deepcopy(env), pickle.loads(pickle.dumps(env))]
+    actions = np.random.default_rng(1).uniform(-1, 1, (40, 3))
+    runs = []
+    for e in [env, *twins]:
+        out = []
+        for a in actions:
+            obs, reward, term, trunc, _ = e.step(a)
+            out.append(np.append(obs, reward))
+            if term or trunc:
+                break
+        runs.append(np.array(out))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    np.testing.assert_array_equal(runs[0], runs[2])
