@@ -137,3 +137,29 @@ def test_noisy_ten_minute_logs_output_error_calibrated_equation_error_biased():
     rel_std = np.array([[d["output-error"][n]["std"] / abs(d["truth"][n]) for n in HYDRO] for d in draws])
     assert np.all(np.abs(oe)[rel_std < 0.02] < 0.05)  # the well-determined coefficients within 5 %
     assert np.median(np.abs(ee)) > 5 * np.median(np.abs(oe))  # errors in variables bias equation error
+
+
+@pytest.mark.slow
+def test_nmpc_with_the_identified_set_performs_like_the_oracle():
+    # identified from a noisy 10-minute log (output error), then NMPC on the true plant beside NMPC with the true
+    # set, StationKeeping, same seeds (about 2.5 min: identification, two MPC builds, 2 x 3 episodes)
+    import gymnasium as gym
+
+    import auv_env  # noqa: F401 - registers the ids
+    from agents.evaluate import run_episodes
+    from agents.mpc import MPCController
+
+    truth = idn.random_vehicle(10_007)
+    log = idn.exciting_rollout(truth, duration=600.0, dt=0.2, seed=7, disturbance=idn.STUDY_DISTURBANCE, substeps=4,
+                               **idn.STUDY_EXCITATION)
+    noisy = idn.add_navigation_noise(log, np.random.default_rng(7))
+    identified = idn.identified_set(idn.output_error(noisy, truth, start=coefficients.load("hong2022")), truth,
+                                    "identified", "noisy log")
+    env = gym.make("auv_env/StationKeeping-v0", coefficients=truth)
+    scores = {}
+    for label, model in (("identified", identified), ("oracle", truth)):
+        rows = run_episodes(MPCController(env, coefficients=model), env, episodes=3, seed=100)["rows"]
+        scores[label] = (np.mean([r["return"] for r in rows]), np.mean([r["rms_distance"] for r in rows]))
+    (ret_id, rms_id), (ret_or, rms_or) = scores["identified"], scores["oracle"]
+    assert abs(ret_id - ret_or) <= 0.05 * abs(ret_or), scores
+    assert abs(rms_id - rms_or) <= 0.05 * rms_or, scores
