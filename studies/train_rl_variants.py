@@ -5,6 +5,7 @@
     python studies/train_rl_variants.py --variants ppo_nominal,sac --envs StationKeeping --seeds 0,1
     python studies/train_rl_variants.py --resume               # continue interrupted runs; finished ones are skipped
     python studies/train_rl_variants.py --print-study          # the study's controller and compare entries (YAML)
+    python studies/train_rl_variants.py --backend ray --ray-address auto   # one Ray task per run, on a cluster
 
 Run folders: ``<root>/<variant>/<env>/seed<k>`` (root ``runs/mpc_vs_rl`` under the repository; the study file names
 exactly these). Each run is one ``python train.py ...`` process with the shipped configs
@@ -121,6 +122,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue unfinished runs (train.py --resume)")
     p.add_argument("--dry-run", action="store_true", help="print the train.py commands, run nothing")
     p.add_argument("--jobs", default="1", help="training processes at once (default 1; one core each)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="local processes, or one Ray task (1 CPU) per run; the repository and --root must be on a "
+                   "filesystem every node shares, at the same path")
+    p.add_argument("--ray-address", help="an existing Ray cluster (with --backend ray; default: a local Ray)")
     p.add_argument("--eval-episodes", help="train.py --eval-episodes (default: the config's)")
     p.add_argument("--baselines", default="none", help="train.py --baselines (default none: the study compares)")
     p.add_argument("--print-study", action="store_true", help="print the study file's controller and compare "
@@ -356,6 +361,54 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     return 0
 
 
+def execute_ray(runs: list[Run], jobs: int, log_dir: Path, address: str | None) -> int:
+    """The same runs as Ray tasks of one CPU each (the local Ray gets ``jobs`` CPUs); returns the exit status."""
+    try:
+        import ray
+    except ImportError:
+        print('error: --backend ray needs Ray: pip install -e ".[ray]"', file=sys.stderr)
+        return 2
+    todo = [r for r in runs if r.action != "skip"]
+    log_dir.mkdir(parents=True, exist_ok=True)
+    if address:
+        ray.init(address=address, log_to_driver=False)
+    else:
+        ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+    def train_one(argv: list[str], cwd: str, log: str) -> int:  # nested: Ray ships it by value
+        with open(log, "a", encoding="utf-8") as handle:
+            return subprocess.run(argv, cwd=cwd, stdout=handle, stderr=subprocess.STDOUT, check=False).returncode
+
+    remote = ray.remote(num_cpus=1, max_retries=0)(train_one)
+    print(f"{len(todo)} runs to train on Ray, {len(runs) - len(todo)} finished; logs in {_display(log_dir)}",
+          flush=True)
+    refs = {}
+    for run in todo:
+        log = log_dir / f"{run.variant}_{env_name(run.env_id)}_seed{run.seed}.log"
+        with log.open("a", encoding="utf-8") as handle:
+            handle.write(f"\n$ {shown_command(run)}\n")
+        refs[remote.remote(command(run), str(REPO), str(log.resolve()))] = run
+    failed = 0
+    try:
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            run, code = refs[done[0]], ray.get(done[0])
+            failed += code != 0
+            print(f"{'done  ' if code == 0 else f'FAILED (exit {code})'} {_display(run.folder)}", flush=True)
+    except KeyboardInterrupt:  # SIGINT to each train.py (it saves the run); --resume continues
+        for ref in refs:
+            ray.cancel(ref)
+        print("error: interrupted; continue with: python studies/train_rl_variants.py --resume (same options)",
+              file=sys.stderr)
+        return 130
+    finally:
+        ray.shutdown()
+    if failed:
+        print(f"error: {failed} run(s) failed (see their logs); rerun with --resume to continue them", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Parse, plan (checking every run), then print or run the train.py commands; returns the exit status."""
     try:
@@ -371,6 +424,8 @@ def main(argv: list[str] | None = None) -> int:
             unknown = [b for b in baselines.split(",") if b.strip() not in ("mpc", "pid")]
             if unknown:
                 raise UsageError(f"--baselines: unknown {unknown}; choose from mpc, pid or none")
+        if args.ray_address and args.backend != "ray":
+            raise UsageError("--ray-address needs --backend ray")
         root = Path(args.root).expanduser()
         if root.exists() and not root.is_dir():
             raise UsageError(f"--root {root}: exists and is not a folder")
@@ -392,6 +447,8 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 print(shown_command(run))
         return 0
+    if args.backend == "ray":
+        return execute_ray(runs, jobs or 1, root / "logs", args.ray_address)
     return execute(runs, jobs or 1, root / "logs")
 
 

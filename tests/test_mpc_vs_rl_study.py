@@ -227,3 +227,20 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     for text in ("## StationKeeping-v0", "## PathFollowing-v0", "normalised to the oracle `nmpc-oracle`",
                  "Sweep `navigation-noise`", "| ppo-nominal.StationKeeping.s0 | nmpc |"):
         assert text in report
+
+
+@pytest.mark.slow  # ~15 s: starts a local Ray
+def test_ray_backend_runs_each_command_as_a_task(tmp_path, capsys, monkeypatch):
+    # the planned runs, each "trained" by a stand-in command that writes its folder (or fails for seed 1)
+    def stand_in(run):
+        code = f"import pathlib; pathlib.Path({str(run.folder)!r}).mkdir(parents=True); print('trained', {run.seed})"
+        return [sys.executable, "-c", code + ("; raise SystemExit(3)" if run.seed == 1 else "")]
+
+    monkeypatch.setattr(script, "command", stand_in)
+    code, out, err = _run_script(["--variants", "sac", "--envs", "Waypoint", "--seeds", "0-2", "--root", tmp_path,
+                                  "--backend", "ray", "--jobs", "2"], capsys)
+    assert code == 1 and "1 run(s) failed" in err and out.count("done  ") == 2 and "FAILED (exit 3)" in out
+    for seed in range(3):
+        assert script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v0", seed).is_dir()
+        log = (tmp_path / "logs" / f"sac_Waypoint-v0_seed{seed}.log").read_text()
+        assert f"--seed {seed}" in log and f"trained {seed}" in log
