@@ -236,11 +236,11 @@ def _identify(args: argparse.Namespace) -> int:
         result = idn.output_error(log, vehicle, start=start or vehicle, segment_duration=args.segment,
                                   disturbance=None if args.disturbance == "none" else args.disturbance,
                                   current=args.current)
-    c = idn.identified_set(result, vehicle, args.name or f"{vehicle.name}_identified", source)
     undetermined = result.identifiability.undetermined()
     if args.strict and undetermined:
         raise CoefficientError(f"identify (--strict): the log does not determine {undetermined} "
                                f"(relative std > {idn.MAX_RELATIVE_STD:.0%}), nothing written")
+    c = idn.identified_set(result, vehicle, args.name or f"{vehicle.name}_identified", source)
     if save is not None:
         idn.save_log(log, save)
     _write_text_new(out, coefficients.to_toml_text(c))

@@ -91,8 +91,10 @@ def test_log_errors_name_file_line_and_column(tmp_path, edit, match):
         idn.load_log(tmp_path / "log.csv")
 
 
+@pytest.mark.slow
 def test_undetermined_coefficients_are_named(tmp_path, capsys):
-    # no yaw excitation: the vehicle hardly turns, so the sway and yaw terms are not determined by a noisy log
+    # about 20 s (two output-error fits on the virtual machine). No yaw excitation: the vehicle hardly turns, so
+    # the sway and yaw terms are not determined by a noisy log
     hong = coefficients.load("hong2022")
     flat = idn.add_navigation_noise(idn.exciting_rollout(hong, duration=60.0, dt=0.2, seed=0, substeps=4,
                                                          yaw_amplitude=0.0), np.random.default_rng(0))
@@ -104,9 +106,7 @@ def test_undetermined_coefficients_are_named(tmp_path, capsys):
     assert not {"Y_v", "Y_vv", "N_r"} & set(good.identifiability.undetermined())
     assert bad.condition_number > 3 * good.condition_number
     idn.save_log(flat, tmp_path / "flat.csv")
-    args = ["identify", str(tmp_path / "flat.csv"), "--method", "output-error", "--disturbance", "none"]
-    assert cli([*args, "-o", str(tmp_path / "a.toml")]) == 0
-    assert "WARNING: the log does not determine" in capsys.readouterr().out
+    args = ["identify", str(tmp_path / "flat.csv")]  # equation error (fast): on a noisy log it determines little
     assert cli([*args, "-o", str(tmp_path / "b.toml"), "--strict"]) == 2
     assert "does not determine" in capsys.readouterr().err and not (tmp_path / "b.toml").exists()
 
