@@ -7,8 +7,9 @@ Every cell is scored by :func:`agents.evaluate.run_episodes` (episode i on seed 
 every level, so the start poses and references are the same). Prints, per task and controller, the success rate
 and the task error at each level - Waypoint: time to goal (s; an episode that does not reach the goal counts the
 time limit, 60 s: the RMS distance falls when a vehicle circles a goal it cannot hit), PathFollowing: RMS
-cross-track error (m), DepthHeading: RMS depth error (m), StationKeeping: RMS distance (m) - then checks the
-issue's two criteria:
+cross-track error (m; an episode that fails counts the nominal tube radius, 15 m: the RMS of an episode cut short
+by a tighter tube is smaller), DepthHeading: RMS depth error (m), StationKeeping: RMS distance (m) - then checks
+the issue's two criteria:
 
 * ordered: for each controller, success never rises and the task error never falls from one level to the next
   (within the sampling noise of a success rate: one episode);
@@ -40,11 +41,17 @@ TASK_ERROR = {"waypoint": "time_to_goal", "path_following": "rms_cross_track", "
               "station_keeping": "rms_distance"}
 
 
+#: Task error of a PathFollowing episode that failed (m): the nominal ``lost_distance``.
+LOST_PATH_ERROR = 15.0
+
+
 def task_error(task: str, row: dict, time_limit_s: float) -> float:
     """The task's error of one episode (see the module docstring)."""
     if task == "waypoint":
         reached = row["success"] and np.isfinite(row["time_to_goal"])
         return float(row["time_to_goal"]) if reached else time_limit_s
+    if task == "path_following" and row["failed"]:
+        return LOST_PATH_ERROR
     return float(row[TASK_ERROR[task]])
 
 
@@ -57,7 +64,7 @@ def run_cell(controller: str, task: str, level: str, episodes: int, seed: int, *
     limit_s = env.unwrapped.time_limit * env.unwrapped.simulation.dt
     env.close()
     errors = np.array([task_error(task, r, limit_s) for r in rows])
-    return {"controller": controller, "task": task, "level": level, "episodes": episodes,
+    return {"controller": controller, "task": task, "level": level, "episodes": episodes, "rows": rows,
             "success": float(np.mean([r["success"] for r in rows])), "error": float(np.mean(errors)),
             "error_std": float(np.std(errors)), "failed": float(np.mean([r["failed"] for r in rows])),
             "wall_s": time.perf_counter() - start}
