@@ -17,16 +17,21 @@ control_reference`, default weights ``Task.control_weights``): every stage cost 
 Gauss-Newton Hessian is exact in the residuals. This module adds only the generic terms: control effort, control rate
 and the terminal factor (:data:`GENERIC_WEIGHTS`). A task without a control definition fails at construction.
 
-Build. ONE stage function ``(x_k, u_k, p_k) -> (x_{k+1}, A_k, B_k, r_k, Jx_k, Ju_k)`` and one terminal function are
-generated, compiled to C with gcc (cached on disk, seconds) and mapped over the horizon; without a compiler CasADi's
-virtual machine runs them (slower, same results).
+Build. ONE stage function ``(x_k, u_k, p_k) -> (x_{k+1}, A_k, B_k, r_k, Jx_k, Ju_k)`` (the gaps use the exact
+``prediction_substeps`` step, the linearisation a quarter of the sub-steps, see ``_build_stage_functions``) and one
+terminal function are generated once and mapped over the horizon inside the function that assembles one QP; that
+function is compiled to C with gcc and cached on disk (``$AUV_ENV_CACHE`` or ``~/.cache/auv_env/casadi``): the code
+holds the stage once, not the horizon's Jacobian. Without a compiler CasADi's virtual machine runs the same functions
+(slower, same results).
 
 Solver routes (``solver=``):
 
 * ``"rti"`` (default): real-time iterations of Gauss-Newton SQP on the multiple-shooting problem, warm-started from
   the shifted previous trajectory (``rti_iterations`` QPs per control step; a full ``gn`` solve at an episode's first
-  step). ``qp_solver="hpipm"`` (default) solves the OCP-structured QP with HPIPM's Riccati-based interior point;
-  a dense solver (``"daqp"``, ``"qpoases"``, ...) gets the condensed QP in the N x 3 controls;
+  step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves the OCP-structured
+  QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point; a dense solver
+  (``"daqp"``, ``"qpoases"``, ...) gets the QP condensed into the N x 3 controls, and the states follow from the
+  exact rollout (single shooting);
 * ``"gn"``: the same iterated to convergence;
 * ``"ipopt"``: the multiple-shooting NLP (exact Hessian) with IPOPT, warm-started from the shifted primal and dual
   solution - the reference.
@@ -628,14 +633,20 @@ class RecursiveLeastSquares:
     exciting: the regressor rows' norm must exceed ``min_excitation`` (a step at rest carries no information, and
     forgetting without information winds the covariance up); the covariance trace is capped at its initial value.
     Bounds: every coefficient keeps its physical sign (added-mass derivatives and damping <= 0, effective inertias >
-    10 % of the rigid-body value) and stays within a factor ``bound`` of the prior. :attr:`excited` tells whether the
-    estimate has seen enough: the smallest eigenvalue of the (normalised) information gathered since the start must
-    exceed ``min_information`` before the estimate replaces the prior in the model.
+    10 % of the rigid-body value) and stays within a factor ``bound`` of the prior.
+
+    Excitation check (per coefficient): a coefficient's estimate replaces the prior only once the information about
+    it determines it: its relative standard error ``sigma sqrt(P_ii)`` is below ``max_relative_spread`` (P in units of
+    the prior's magnitude, ``sigma`` the running RMS of the a-posteriori equation errors; a motion that never
+    excites, e.g., sway keeps the prior sway coefficients). :attr:`excited` says all 12 are determined (the smallest
+    eigenvalue of the normalised information gathered so far above ``min_information``).
     """
 
     def __init__(self, prior: Any, lam: float = 0.995, bound: float = 3.0, min_excitation: float = 1e-3,
-                 min_information: float = 1e-2) -> None:
+                 min_information: float = 1e-2, max_relative_spread: float = 0.1) -> None:
         self.prior = prior
+        self.max_relative_spread = max_relative_spread
+        self.noise: float | None = None  # running mean square of the a-posteriori equation errors
         self.lam, self.bound = lam, bound
         self.min_excitation, self.min_information = min_excitation, min_information
         self.beta = np.array([float(getattr(prior, n)) for n in HYDRO_NAMES])
@@ -668,6 +679,8 @@ class RecursiveLeastSquares:
         if trace > self.trace0:
             self.P *= self.trace0 / trace
         self.information = self.lam * self.information + A.T @ A
+        residual = float(np.mean((y - A @ z) ** 2))
+        self.noise = residual if self.noise is None else 0.99 * self.noise + 0.01 * residual
         self.beta = self._bounded(z * self.scale)
         self.updates += 1
         return True
@@ -683,11 +696,19 @@ class RecursiveLeastSquares:
         beta[:4] = np.minimum(beta[:4], caps)
         return beta
 
+    @property
+    def determined(self) -> np.ndarray:
+        """Which coefficients the data determine (the per-coefficient excitation check)."""
+        if self.noise is None:
+            return np.zeros(len(HYDRO_NAMES), dtype=bool)
+        return np.sqrt(self.noise * np.maximum(np.diag(self.P), 0.0)) < self.max_relative_spread
+
     def coefficients(self) -> Any:
-        """The current estimate as a coefficient set (the prior until :attr:`excited`)."""
-        if not self.excited:
+        """The current estimate as a coefficient set: determined coefficients estimated, the others the prior's."""
+        use = self.determined
+        if not use.any():
             return self.prior
-        return self.prior.with_values(**dict(zip(HYDRO_NAMES, self.beta.tolist())))
+        return self.prior.with_values(**{n: float(b) for n, b, ok in zip(HYDRO_NAMES, self.beta, use) if ok})
 
     def theta(self) -> np.ndarray:
         """The current estimate as the MPC's model parameters."""

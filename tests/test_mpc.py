@@ -182,3 +182,18 @@ def test_adaptive_mpc_runs_and_updates_parameters():
     _run(env, mpc, seed=0)
     assert mpc.stats["failures"] == 0
     assert mpc._memory[0]["rls"].updates > 100
+
+
+def test_without_a_c_compiler_the_virtual_machine_runs_the_same_problem(monkeypatch, tmp_path):
+    import agents.mpc as mpc_module
+
+    monkeypatch.setenv("AUV_ENV_CACHE", str(tmp_path))
+    monkeypatch.setattr(mpc_module.shutil, "which", lambda name: None)
+    env = gym.make("auv_env/Waypoint-v0")
+    mpc = MPCController(env, horizon=5)
+    assert not list(tmp_path.glob("*.so"))
+    obs, _ = env.reset(seed=0)
+    for k in range(3):
+        action, _ = mpc.predict(obs, episode_start=np.array([k == 0]))
+        obs, *_ = env.step(action)
+    assert mpc.stats["failures"] == 0 and mpc.stats["solves"] == 3
