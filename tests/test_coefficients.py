@@ -136,3 +136,29 @@ def test_bad_uncertainty_rejected():
         coefficients.Uncertainty(("X_u", "X_uu"), ((1.0, 2.0), (2.0, 1.0)))
     with pytest.raises(CoefficientError, match="unknown"):
         coefficients.Uncertainty(("X_q",), ((1.0,),))
+
+
+def test_no_import_cycles_and_no_auv_env_in_the_library():
+    # coefficients <- auv_env <- agents; inside coefficients the module graph is acyclic (function-local imports
+    # count too: they only hide a cycle). __main__ is an application entry point and may use auv_env.
+    import ast
+    import graphlib
+    from pathlib import Path
+
+    root = Path(coefficients.__file__).parent
+    graph = {}
+    for path in root.glob("*.py"):
+        name = "coefficients" if path.stem == "__init__" else f"coefficients.{path.stem}"
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                deps.add(node.module)
+                deps.update(f"{node.module}.{a.name}" for a in node.names)
+            elif isinstance(node, ast.Import):
+                deps.update(a.name for a in node.names)
+        if path.stem != "__main__":
+            assert not {d for d in deps if d.split(".")[0] in ("auv_env", "agents")}, (name, deps)
+        graph[name] = {d for d in deps if d.startswith("coefficients")} - {name}
+    graph = {k: {d for d in v if d in graph} for k, v in graph.items()}
+
+    graphlib.TopologicalSorter(graph).static_order()  # raises CycleError on a cycle
