@@ -283,7 +283,7 @@ def _passthrough_kwargs(passthrough: tuple[str, ...]) -> dict[str, Any]:
 
 
 def command(run: Run) -> list[str]:
-    """The train.py command line of a run (run from the repository root or anywhere: the path is absolute)."""
+    """The train.py command line of a run, to run in the current folder (its paths are relative to it)."""
     return [sys.executable, str(REPO / "train.py"), *run.args]
 
 
@@ -329,7 +329,7 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
                 log.write(f"\n$ {shown_command(run)}\n")
                 log.flush()
                 print(f"start  {_display(run.folder)} ({run.action}, {run.done} -> {run.steps} steps)", flush=True)
-                proc = subprocess.Popen(command(run), cwd=REPO, stdout=log, stderr=subprocess.STDOUT)
+                proc = subprocess.Popen(command(run), stdout=log, stderr=subprocess.STDOUT)  # paths: from here
                 active.append((run, proc, log, time.time()))
             time.sleep(0.5)
             for item in list(active):
@@ -386,7 +386,7 @@ def execute_ray(runs: list[Run], jobs: int, log_dir: Path, address: str | None) 
         log = log_dir / f"{run.variant}_{env_name(run.env_id)}_seed{run.seed}.log"
         with log.open("a", encoding="utf-8") as handle:
             handle.write(f"\n$ {shown_command(run)}\n")
-        refs[remote.remote(command(run), str(REPO), str(log.resolve()))] = run
+        refs[remote.remote(command(run), str(Path.cwd()), str(log.resolve()))] = run
     failed = 0
     try:
         pending = list(refs)

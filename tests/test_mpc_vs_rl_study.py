@@ -183,7 +183,8 @@ def test_unfinished_or_foreign_folders_are_refused(tmp_path, capsys):
     assert sorted(p.name for p in folder.iterdir()) == ["config.yaml", "meta.json"]
 
 
-@pytest.mark.slow  # ~60-90 s on 2 busy cores: trains a 4096-step PPO and runs the quick study with it
+@pytest.mark.slow  # the CI check: trains a 4096-step PPO through the script and runs the whole quick
+# study (160 + 20 episodes, NMPC builds) and its report: 280 s measured with load 7-8 on 2 cores, ~1/3 idle
 def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, capsys, monkeypatch):
     from agents.study.__main__ import main as study_main
     from agents.study.store import Store
@@ -215,7 +216,7 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     total = len(study_from_dict(data).tasks())
     out_dir = tmp_path / "study"
     assert study_main([str(study_file), "--out", str(out_dir), "--workers", "2", "--no-progress"]) == 0
-    assert study_main(["report", str(out_dir)]) == 0
+    assert study_main(["report", str(out_dir), "--bootstrap", "200"]) == 0
     store = Store(out_dir)
     try:
         rows = store.rows()
