@@ -35,9 +35,10 @@ def test_mpc_waypoint_success_on_six_seeds():
     assert mpc.solve_time_summary()["median"] < 0.05  # generous: a regression guard, not the speed goal
 
 
+@pytest.mark.slow  # five 600-step episodes (~30-60 s on 2 cores): the bounds hold for the mean over these seeds
 def test_mpc_depth_heading_tracking_bounds():
     env = gym.make("auv_env/DepthHeading-v0")
-    metrics = _episodes(env, MPCController(env), range(2))
+    metrics = _episodes(env, MPCController(env), range(5))
     assert np.mean([m["rms_depth"] for m in metrics]) < 0.8  # m (step changes of up to 5 m every 20 s)
     assert np.mean([m["rms_heading"] for m in metrics]) < 0.15  # rad
     assert np.mean([m["rms_speed"] for m in metrics]) < 0.1  # m/s
