@@ -603,7 +603,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                 lam = max(lam / 3.0, 1e-9)
                 r, J = evaluate(pv, S, Dv, Cv)
                 cost = cost_n
-                if decrease < 1e-10 or float(np.max(np.abs(dg[:12]))) < 1e-10:
+                # converged: no more decrease from a Gauss-Newton step (not a tiny damped one)
+                if lam < 1.0 and (decrease < 1e-10 or float(np.max(np.abs(dg[:12]))) < 1e-10):
                     return pv, S, Dv, Cv, {"status": "converged", "iterations": it + 1}
             return pv, S, Dv, Cv, {"status": "iteration limit", "iterations": max_iter}
 

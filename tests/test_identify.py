@@ -29,7 +29,7 @@ def test_output_error_recovers_a_noise_free_log(clean_log):
 def test_gauss_newton_equals_ipopt():
     # the fast route (Schur-complement Gauss-Newton) and IPOPT solve the same problem (about 25 s)
     truth = idn.random_vehicle(3)
-    log = idn.exciting_rollout(truth, duration=30.0, dt=0.2, seed=2, substeps=4, disturbance=idn.STUDY_DISTURBANCE,
+    log = idn.exciting_rollout(truth, duration=60.0, dt=0.2, seed=2, substeps=4, disturbance=idn.STUDY_DISTURBANCE,
                                **idn.STUDY_EXCITATION)
     noisy = idn.add_navigation_noise(log, np.random.default_rng(1))
     a = idn.output_error(noisy, truth, disturbance="segment")
