@@ -299,10 +299,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="equation error: fast, exact on clean logs; output error: for noisy logs")
     p.add_argument("--start", default=None,
                    help="output error: starting set (name or TOML) or 'equation-error' (default: --set)")
-    p.add_argument("--segment", type=_number("--segment", 0.0, low_open=True), default=5.0,
+    p.add_argument("--segment", type=_number("--segment", 0.0, low_open=True), default=3.0,
                    help="output error: shooting segment length (s)")
-    p.add_argument("--disturbance", choices=("none", "constant", "segment"), default="segment",
-                   help="output error: sway disturbance model (one constant, or one per segment)")
+    p.add_argument("--disturbance", choices=("none", "constant", "segment", "ramp"), default="ramp",
+                   help="output error: sway disturbance model (one constant, one per segment, or linear in time "
+                        "within each segment)")
     p.add_argument("--current", action="store_true", help="output error: estimate a constant current")
     p.add_argument("--rollout", action="store_true", help="generate an exciting multi-sine rollout from the env")
     p.add_argument("--duration", type=_number("--duration", 0.0, low_open=True, high=86400.0), default=240.0)
