@@ -184,7 +184,7 @@ def test_unfinished_or_foreign_folders_are_refused(tmp_path, capsys):
 
 
 @pytest.mark.slow  # the CI check: trains a 4096-step PPO through the script and runs the whole quick
-# study (160 + 20 episodes, NMPC builds) and its report: 280 s measured with load 7-8 on 2 cores, ~1/3 idle
+# study (160 + 20 episodes, NMPC builds) and its report: 133-280 s measured on 2 shared cores (load 4-8)
 def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, capsys, monkeypatch):
     from agents.study.__main__ import main as study_main
     from agents.study.store import Store
