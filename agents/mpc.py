@@ -85,26 +85,7 @@ N_THETA = len(ModelParameters._fields)
 HYDRO_NAMES = HYDRODYNAMIC_NAMES
 
 
-class _CasadiOps:
-    """CasADi elementary operations for the tasks' generic code (used until ``auv_env.ops.CASADI_OPS`` exists)."""
-
-    batched = False
-    cos, sin, sqrt, exp = staticmethod(ca.cos), staticmethod(ca.sin), staticmethod(ca.sqrt), staticmethod(ca.exp)
-    atan2, abs = staticmethod(ca.atan2), staticmethod(ca.fabs)
-    minimum, maximum = staticmethod(ca.fmin), staticmethod(ca.fmax)
-
-    @staticmethod
-    def clip(x: Any, low: Any, high: Any) -> Any:
-        """``x`` limited to ``[low, high]``."""
-        return ca.fmin(ca.fmax(x, low), high)
-
-    @staticmethod
-    def where(cond: Any, a: Any, b: Any) -> Any:
-        """``a`` where ``cond`` else ``b``."""
-        return ca.if_else(cond, a, b)
-
-
-CASADI_OPS = backend_ops.casadi_ops() if hasattr(backend_ops, "casadi_ops") else _CasadiOps()
+CASADI_OPS = backend_ops.casadi_ops()  # the tasks' generic code on CasADi symbols
 
 
 @dataclass(frozen=True)
