@@ -587,14 +587,13 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                         Dv_n = Dv + dl[:, 6]
                     elif disturbance == "ramp":
                         Dv_n = Dv + np.concatenate([dl[:, 6], dl[:, 7]])
-                    # every coefficient keeps the sign of the start (p > 0) and a step at most halves/doubles it
-                    # (a damping term of the wrong sign makes the simulation blow up)
-                    if np.all(pv_n > 0.5 * pv) and np.all(pv_n < 2.0 * pv + 0.5):
-                        with np.errstate(over="ignore", invalid="ignore"):
-                            r_n, _ = evaluate(pv_n, S_n, Dv_n, Cv_n, want_jac=False)
-                            cost_n = 0.5 * float(np.sum(r_n * r_n))
-                        if np.isfinite(cost_n) and cost_n <= cost:
-                            break
+                    # a step into a region where the simulation blows up (e.g. a damping term of the wrong sign)
+                    # gives a non-finite cost and is rejected like any step that does not decrease the cost
+                    with np.errstate(over="ignore", invalid="ignore"):
+                        r_n, _ = evaluate(pv_n, S_n, Dv_n, Cv_n, want_jac=False)
+                        cost_n = 0.5 * float(np.sum(r_n * r_n))
+                    if np.isfinite(cost_n) and cost_n <= cost:
+                        break
                     lam *= 4.0
                     if lam > 1e12:
                         return pv, S, Dv, Cv, {"status": "stalled", "iterations": it}
