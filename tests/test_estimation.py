@@ -6,13 +6,13 @@ import pytest
 
 import auv_env
 import coefficients
+from auv_env.identification import exciting_rollout, identify
 from coefficients import prime
 from coefficients.__main__ import main as cli
 from coefficients.campaign import CampaignError, load_campaign
 from coefficients.estimation import estimate, fit_towing
 from coefficients.reproduce import LENGTH, RHO, SPEED, reproduce, rotating_arm_fits, towing_fits
 from coefficients.synthesize import synthesize_to_folder
-from auv_env.identification import exciting_rollout, identify
 
 HYDRO = coefficients.HYDRODYNAMIC_NAMES
 
