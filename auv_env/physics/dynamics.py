@@ -359,11 +359,11 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         if counts.min() == top:
             return run(top)
         if flow is None:
-            def derivative(_: Any, s: Sequence[Any]) -> tuple[Any, ...]:
-                return _equations_of_motion(ops, s[3], s[4], s[5], s[6], s[7], tau, p, disturbance, current, ops.abs)
-        else:
-            def derivative(t: Any, s: Sequence[Any]) -> tuple[Any, ...]:
-                return _flow_derivative(ops, t, *s, tau, p, disturbance, flow, ops.abs)
+            return _rk4_rows_compacting(ops, state, tau, p, dt, disturbance, current, counts)
+
+        def derivative(t: Any, s: Sequence[Any]) -> tuple[Any, ...]:
+            return _flow_derivative(ops, t, *s, tau, p, disturbance, flow, ops.abs)
+
         return _rk4_rows(state, derivative, dt, counts, time)
 
     n = substeps_array(start, dt, minimum)
@@ -374,6 +374,58 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         again = run_rows(np.where(redo, n_end, 0))
         out = tuple(np.where(redo, b, a) for a, b in zip(out, again))
     return out
+
+
+def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
+                         disturbance: Any, current: Sequence[Any] | None, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`_rk4_rows` in still water or a uniform current, working only on the rows still stepping.
+
+    Sub-step counts are skewed (a few stiff vehicles need several times the median), so rows that have taken their
+    count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's.
+    """
+    n = len(counts)
+    out = [np.array(np.broadcast_to(c, (n,)), dtype=float) for c in state]
+    idx = np.flatnonzero(counts > 0)
+
+    def take(value: Any, keep: np.ndarray, size: int) -> Any:
+        return value[keep] if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == size else value
+
+    st = [take(c, idx, n) for c in out]
+    t_in = [take(c, idx, n) for c in tau]
+    p_in = ModelParameters(*(take(c, idx, n) for c in p))
+    d_in = take(disturbance, idx, n)
+    c_in = None if current is None else [take(c, idx, n) for c in current]
+    left = counts[idx]
+    h = dt / left
+    size = len(idx)
+    f, absf = _equations_of_motion, ops.abs
+    done_steps = 0
+    while size:
+        half, sixth = 0.5 * h, h / 6.0
+        psi, u, v, w, r = st[3:]
+        k1 = f(ops, psi, u, v, w, r, t_in, p_in, d_in, c_in, absf)
+        k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
+               t_in, p_in, d_in, c_in, absf)
+        k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
+               t_in, p_in, d_in, c_in, absf)
+        k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
+               t_in, p_in, d_in, c_in, absf)
+        st = [a + sixth * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(st, k1, k2, k3, k4)]
+        done_steps += 1
+        finished = left <= done_steps
+        if finished.any():
+            rows = idx[finished]
+            for arr, comp in zip(out, st):
+                arr[rows] = comp[finished]
+            keep = np.flatnonzero(~finished)
+            st = [c[keep] for c in st]
+            t_in = [take(c, keep, size) for c in t_in]
+            p_in = ModelParameters(*(take(c, keep, size) for c in p_in))
+            d_in = take(d_in, keep, size)
+            c_in = None if c_in is None else [take(c, keep, size) for c in c_in]
+            idx, left, h = idx[keep], left[keep], h[keep]
+            size = len(idx)
+    return tuple(out)
 
 
 def _rk4_rows(state: Sequence[Any], derivative: Callable[[Any, Sequence[Any]], tuple[Any, ...]], dt: float,
