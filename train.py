@@ -1,7 +1,7 @@
 """Train an RL controller for the AUV and compare it with the MPC and LOS/PID baselines.
 
-    python train.py                                   # PPO on auv_env/Waypoint-v0, hong2022, +/-20 % randomisation
-    python train.py --algo sac --env auv_env/DepthHeading-v0 --timesteps 100000
+    python train.py                                   # PPO on auv_env/Waypoint-v1, hong2022, +/-20 % randomisation
+    python train.py --algo sac --env auv_env/DepthHeading-v1 --timesteps 100000
     python train.py --algo recurrent_ppo --scenario moderate     # LSTM policy on the level's distribution
     python train.py --hp learning_rate=lin_3e-4 --hp policy_kwargs="{net_arch: [128, 128]}"
     python train.py --resume runs/ppo_Waypoint-v0_...   # continue (after Ctrl-C / SIGTERM too)
@@ -36,7 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The command-line options."""
     p = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--algo", choices=ALGOS, help="algorithm (default: ppo; a resumed run keeps its own)")
-    p.add_argument("--env", help="environment id (default: auv_env/Waypoint-v0)")
+    p.add_argument("--env", help="environment id (default: auv_env/Waypoint-v1)")
     p.add_argument("--config", help="YAML config keyed by env id (default: agents/configs/<algo>.yaml)")
     p.add_argument("--hp", action="append", default=[], metavar="KEY=VALUE",
                    help="hyperparameter override, YAML value (repeatable)")

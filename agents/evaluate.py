@@ -342,7 +342,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir", nargs="?", help="a training run folder (same as --controller RUN_DIR)")
     parser.add_argument("--controller", help="mpc, pid, a .zip SB3 model or a run folder")
-    parser.add_argument("--env", help="environment id (default: the run's, else auv_env/Waypoint-v0)")
+    parser.add_argument("--env", help="environment id (default: the run's, else auv_env/Waypoint-v1)")
     parser.add_argument("--episodes", type=_int_at_least(1, "--episodes"), default=20)
     parser.add_argument("--perturbation", type=_perturbation, default=None,
                         help="+/- relative randomisation of the plant; 0 = the nominal plant (overrides a run's)")
@@ -378,7 +378,7 @@ def _run(argv: list[str] | None) -> int:
     if trained is not None and args.env in (None, trained[0]):
         env_id, env_kwargs = trained
     else:
-        env_id = args.env or "auv_env/Waypoint-v0"
+        env_id = args.env or "auv_env/Waypoint-v1"
     if args.scenario is not None:
         env_kwargs["scenario"] = args.scenario
     for key, value in parse_env_kwargs(args.env_kwarg):

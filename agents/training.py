@@ -812,7 +812,7 @@ def plan_run(algo: str | None = None, env_id: str | None = None, *, config_file:
         plan = _Plan(algo, env_id, seed, config, folder, resume=True, source=source)
     else:
         algo = algo or "ppo"
-        env_id = env_id or "auv_env/Waypoint-v0"
+        env_id = env_id or "auv_env/Waypoint-v1"
         seed = 0 if seed is None else seed
         _check_env_id(algo, env_id)
         config = load_config(algo, env_id, config_file, overrides)
@@ -900,7 +900,7 @@ def train(algo: str | None = None, env_id: str | None = None, *, config_file: st
           command: Sequence[str] | None = None, verbose: int = 0) -> Path:
     """Train (or resume), save every artefact, evaluate against the baselines; returns the run folder.
 
-    Defaults: ``algo="ppo"``, ``env_id="auv_env/Waypoint-v0"``, ``seed=0`` (a resumed run keeps its own).
+    Defaults: ``algo="ppo"``, ``env_id="auv_env/Waypoint-v1"``, ``seed=0`` (a resumed run keeps its own).
 
     Raises:
         ConfigError: any bad argument, before anything is written.

@@ -5,8 +5,8 @@ Importing the package registers the environments::
     import gymnasium as gym
     import auv_env  # noqa: F401
 
-    env = gym.make("auv_env/Waypoint-v0", coefficients="hong2022", perturbation=0.2)
-    venv = gym.make_vec("auv_env/Waypoint-v0", num_envs=1024, vectorization_mode="vector_entry_point")
+    env = gym.make("auv_env/Waypoint-v1", coefficients="hong2022", perturbation=0.2)
+    venv = gym.make_vec("auv_env/Waypoint-v1", num_envs=1024, vectorization_mode="vector_entry_point")
 
 The physics lives in :mod:`auv_env.physics.dynamics` (Eq. 3, written once for floats, numpy and CasADi),
 thrusters in :mod:`auv_env.physics.thrusters`, disturbances in :mod:`auv_env.physics.disturbances`, tasks in
@@ -17,21 +17,25 @@ from gymnasium.envs.registration import register, registry
 
 from auv_env.physics.dynamics import STATE_NAMES, TAU_NAMES, rk4_step, state_derivative
 
-#: Registered ids -> (single-env class, vector-env class, max_episode_steps).
+#: The current ids -> (single-env class, vector-env class, max_episode_steps).
 ENV_IDS = {
-    "auv_env/Waypoint-v0": ("WaypointEnv", "WaypointVectorEnv", 300),
-    "auv_env/PathFollowing-v0": ("PathFollowingEnv", "PathFollowingVectorEnv", 500),
-    "auv_env/DepthHeading-v0": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
-    "auv_env/StationKeeping-v0": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
+    "auv_env/Waypoint-v1": ("WaypointEnv", "WaypointVectorEnv", 300),
+    "auv_env/PathFollowing-v1": ("PathFollowingEnv", "PathFollowingVectorEnv", 500),
+    "auv_env/DepthHeading-v1": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
+    "auv_env/StationKeeping-v1": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
 }
+#: Superseded ids, still registered so that their published results reproduce (see each env's Version History):
+#: v0 is v1 with the legacy fixed-step integrator.
+LEGACY_IDS = {_id.replace("-v1", "-v0"): (*spec, {"integrator": "fixed"}) for _id, spec in ENV_IDS.items()}
 
-for _id, (_single, _vector, _steps) in ENV_IDS.items():
+for _id, (_single, _vector, _steps, *_kwargs) in (*ENV_IDS.items(), *LEGACY_IDS.items()):
     if _id not in registry:
         register(
             id=_id,
             entry_point=f"auv_env.env:{_single}",
             vector_entry_point=f"auv_env.vector:{_vector}",
             max_episode_steps=_steps,
+            kwargs=_kwargs[0] if _kwargs else {},
         )
 
 
@@ -49,4 +53,4 @@ def make(env_id: str, max_episode_steps: int | None = None, **kwargs):
     return gymnasium.make(env_id, max_episode_steps=max_episode_steps, time_limit=max_episode_steps, **kwargs)
 
 
-__all__ = ["ENV_IDS", "STATE_NAMES", "TAU_NAMES", "make", "rk4_step", "state_derivative"]
+__all__ = ["ENV_IDS", "LEGACY_IDS", "STATE_NAMES", "TAU_NAMES", "make", "rk4_step", "state_derivative"]

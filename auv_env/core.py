@@ -41,6 +41,7 @@ from auv_env.validation import check_flag, check_number, is_number
 from coefficients import CoefficientSet
 
 ACTION_MODES = ("wrench", "thrusters")
+INTEGRATORS = ("adaptive", "fixed")
 #: Per-step normal draws are taken from the episode's generator in blocks of this many steps.
 NOISE_BLOCK = 128
 #: A body speed (m/s) or yaw rate (rad/s) beyond this is a numerical runaway, not motion of this vehicle (top speed
@@ -159,6 +160,8 @@ class Simulation:
         substeps: Minimum number of RK4 sub-steps per control period; more are taken where the state is stiff
             (:func:`auv_env.physics.dynamics.substeps_for`), so that every step meets
             :data:`auv_env.physics.dynamics.RK4_TOLERANCE`.
+        integrator: ``"adaptive"`` (default, the v1 ids) or ``"fixed"``: exactly ``substeps`` RK4 steps per period,
+            the v0 ids' legacy integrator (inaccurate at dt = 0.2 s; kept so that published v0 results reproduce).
         action_mode: ``"wrench"`` or ``"thrusters"``.
         thruster_lag: Apply each thruster's first-order lag.
         thrusters: Thruster layout (None: the default layout).
@@ -181,7 +184,7 @@ class Simulation:
                  thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
                  action_cost: float = 0.05, waves: Any = None, mismatch: Any = None, loads: Any = None,
                  thruster_faults: Any = None, navigation: Any = None, delay: int = 0,
-                 scenario: str = "nominal") -> None:
+                 scenario: str = "nominal", integrator: str = "adaptive") -> None:
         self.task = task
         self.nominal = coefficient_sets.resolve(coefficients)
         if perturbation is not None and randomization is not None:
@@ -199,6 +202,9 @@ class Simulation:
         # are never needed (the rule chooses them); Table 1's rated depth is 50 m, a research tank is deeper.
         self.dt = check_number("dt", dt, 0.01, 1.0, "s")
         self.substeps = check_number("substeps", substeps, 1, dynamics.MAX_SUBSTEPS, integer=True)
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {list(INTEGRATORS)}, got {integrator!r}")
+        self.integrator = integrator
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {list(ACTION_MODES)}, got {action_mode!r}")
         self.action_mode = action_mode
@@ -427,12 +433,14 @@ class Simulation:
         d = self.disturbance.value(ops, sim.disturbance, sim.t)
         cur = self.current.value(ops, sim.current, sim.t)
         previous = sim.state
-        if self.waves is None:
-            s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, cur, self.substeps)
+        flow = None if self.waves is None else self._step_flow(ops, previous, cur, stress["waves"], sim.t)
+        if self.integrator == "fixed":  # v0: a fixed number of RK4 steps, whatever the stiffness
+            s = (dynamics.rk4_components(ops, previous, plant_tau, params, dt, d, cur, ops.abs, self.substeps)
+                 if flow is None else dynamics.rk4_flow_components(ops, previous, plant_tau, params, dt, d, flow, sim.t,
+                                                                     ops.abs, self.substeps))
         else:
-            s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, None, self.substeps,
-                                              flow=self._step_flow(ops, previous, cur, stress["waves"], sim.t),
-                                              time=sim.t)
+            s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, None if flow else cur,
+                                              self.substeps, flow=flow, time=sim.t)
         # NaN compares False, so this also catches non-finite states; the diverged vehicle keeps its last state.
         ok = (ops.abs(s[4]) + ops.abs(s[5]) + ops.abs(s[6]) + ops.abs(s[7])) < RUNAWAY_SPEED
         if ops.batched:
@@ -526,7 +534,7 @@ class Simulation:
             "randomization": None if self.randomization is None else self.randomization.describe(),
             "disturbance": self.disturbance.describe(),
             "current": self.current.describe(),
-            "dt": self.dt, "substeps": self.substeps, "action_mode": self.action_mode,
+            "dt": self.dt, "substeps": self.substeps, "integrator": self.integrator, "action_mode": self.action_mode,
             "thruster_lag": self.thruster_lag, "observe_disturbance": self.observe_disturbance,
             "max_depth": self.max_depth, "action_cost": self.action_cost,
             "scenario": self.describe_scenario(),

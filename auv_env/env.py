@@ -35,7 +35,8 @@ _COMMON_ARGUMENTS = """
     * ``disturbance`` (``"ou"``): sway disturbance: ``None``/``"none"``, ``"constant"``, ``"sinusoid"``,
       ``"ou"`` (default std 2 N, correlation time 5 s), or ``{"kind": ..., **params}``.
     * ``current``: ``None``/``"none"``, ``"constant"``, ``"gauss_markov"`` or ``{"kind": ..., **params}``.
-    * ``dt`` (0.2): control period in s; ``substeps`` (1): RK4 steps per period.
+    * ``dt`` (0.2): control period in s; ``substeps`` (1): the minimum number of RK4 sub-steps per period (more are
+      taken where the state is stiff); ``integrator`` (``"adaptive"``; ``"fixed"``: exactly ``substeps``, the v0 ids).
     * ``action_mode`` (``"wrench"``): ``"wrench"`` or ``"thrusters"``; ``thruster_lag`` (True);
       ``thrusters``: a ``ThrusterLayout`` or a list of thruster dicts (default layout otherwise).
     * ``observe_disturbance`` (False): append the sway disturbance and body-frame current to the observation.
@@ -79,9 +80,14 @@ _ACTION_SPACE = """
 """
 
 _VERSION_HISTORY = """
-    * v0: initial release. Later additions kept every default (and so every v0 result): adaptive RK4 sub-steps and
-      the divergence guard, the ``scenario`` levels and the stressor keywords (``waves``, ``mismatch``, ``loads``,
-      ``thruster_faults``, ``navigation``, ``delay``, current step changes, task tightness options).
+    * v1: accurate integration - RK4 sub-steps chosen each step from the stiffness of the state, so that a control
+      step agrees with a high-accuracy solution of Eq. 3 to 1e-3 on the body velocities (v0 took one RK4 step per
+      0.2 s period: up to 23 % off per step, and NaN on stiff randomised plants); a divergence guard
+      (``info["failure"] == "diverged"``) and failure reasons in ``info["failure"]``; the ``scenario`` levels and the
+      stressor keywords (``waves``, ``mismatch``, ``loads``, ``thruster_faults``, ``navigation``, ``delay``, current
+      step changes, task tightness options), all off by default. Rewards, observations and tasks are unchanged.
+    * v0: initial release; still registered with ``integrator="fixed"`` (one RK4 step per period unless
+      ``substeps`` says more) so that results published with it reproduce. Use v1 for new work.
 """
 
 
@@ -131,7 +137,8 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
                  thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
                  action_cost: float = 0.05, waves: Any = "default", mismatch: Any = "default", loads: Any = "default",
                  thruster_faults: Any = "default", navigation: Any = "default", delay: Any = "default",
-                 time_limit: int | None = None, render_mode: str | None = None, **task_kwargs: Any) -> None:
+                 integrator: str = "adaptive", time_limit: int | None = None, render_mode: str | None = None,
+                 **task_kwargs: Any) -> None:
         level = check_level("nominal" if scenario is None else scenario)
         table = level_table(self.task_class.name, level)
         given = {"current": current, "disturbance": disturbance, "waves": waves, "mismatch": mismatch,
@@ -145,7 +152,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
             task, coefficients=coefficients, randomization=randomization, perturbation=perturbation, dt=dt,
             substeps=substeps, action_mode=action_mode, thruster_lag=thruster_lag, thrusters=thrusters,
             observe_disturbance=observe_disturbance, max_depth=max_depth, action_cost=action_cost, scenario=level,
-            **stressors)
+            integrator=integrator, **stressors)
         self._scenario_info = self.simulation.describe_scenario()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")

@@ -8,7 +8,7 @@
 
 Trials are interleaved and the median is reported; the first trial of each is a warm-up and dropped.
 
-    python benchmarks/env_speed.py [--ids auv_env/Waypoint-v0 ...] [--num-envs 1024] [--trials 7]
+    python benchmarks/env_speed.py [--ids auv_env/Waypoint-v1 ...] [--num-envs 1024] [--trials 7]
         [--scenario hard] [--scenario-only]
 """
 

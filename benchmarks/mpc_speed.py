@@ -148,7 +148,7 @@ class CostRecorder:
 
 def closed_loop(task: str, steps: int, horizon: int, route: str, episodes: int, seed: int) -> dict[str, Any]:
     """Run the episodes of one task / horizon / route; timing, success and closed-loop cost."""
-    env = auv_env.make(f"auv_env/{task}-v0", max_episode_steps=steps)
+    env = auv_env.make(f"auv_env/{task}-v1", max_episode_steps=steps)
     start = time.perf_counter()
     controller = DoMPCController(env, horizon) if route == "do-mpc" else MPCController(
         env, horizon=horizon, **ROUTES[route])

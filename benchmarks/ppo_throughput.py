@@ -24,7 +24,7 @@ import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-ENV_ID = "auv_env/Waypoint-v0"
+ENV_ID = "auv_env/Waypoint-v1"
 TODAY = {"n_envs": 16, "n_steps": 256, "batch_size": 512, "n_epochs": 10}
 GOAL = 10_000
 

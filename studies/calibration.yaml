@@ -9,10 +9,10 @@ controllers:
   - pid
   - {name: nmpc, type: mpc}
 envs:
-  - auv_env/Waypoint-v0
-  - auv_env/PathFollowing-v0
-  - auv_env/DepthHeading-v0
-  - auv_env/StationKeeping-v0
+  - auv_env/Waypoint-v1
+  - auv_env/PathFollowing-v1
+  - auv_env/DepthHeading-v1
+  - auv_env/StationKeeping-v1
 scenarios:
   - nominal
   - moderate

@@ -15,8 +15,8 @@ controllers:
   - {name: nmpc-oracle, type: mpc, options: {horizon: 10, oracle: true}}
   - {name: los-pid, type: pid}
 envs:
-  - auv_env/PathFollowing-v0
-  - auv_env/StationKeeping-v0
+  - auv_env/PathFollowing-v1
+  - auv_env/StationKeeping-v1
 scenarios:
   - nominal
   - moderate

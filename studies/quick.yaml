@@ -10,8 +10,8 @@ controllers:
   - {name: pid-slow, type: pid, options: {cruise_speed: 0.6}}
   - {name: nmpc, type: mpc, options: {horizon: 10}}
 envs:
-  - auv_env/Waypoint-v0
-  - auv_env/StationKeeping-v0
+  - auv_env/Waypoint-v1
+  - auv_env/StationKeeping-v1
 scenarios:
   - nominal
   - {name: mismatch-40, kwargs: {perturbation: 0.4}}

@@ -11,7 +11,7 @@ max_episode_steps: 150
 controllers:
   - {name: nmpc, type: mpc}
 envs:
-  - auv_env/Waypoint-v0
+  - auv_env/Waypoint-v1
 scenarios:
   - nominal
   - {name: mismatch-20, kwargs: {perturbation: 0.2}}

@@ -90,7 +90,7 @@ def task_envs() -> dict[str, str]:
 
 
 def env_name(env_id: str) -> str:
-    """``auv_env/Waypoint-v0`` -> ``Waypoint-v0`` (the run-folder level and the study's env name)."""
+    """``auv_env/Waypoint-v1`` -> ``Waypoint-v1`` (the run-folder level and the study's env name)."""
     return env_id.split("/")[-1]
 
 
@@ -115,7 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python studies/train_rl_variants.py", description=__doc__,
                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--variants", default=",".join(VARIANTS), help=f"comma-separated, of {list(VARIANTS)} (default all)")
-    p.add_argument("--envs", default="all", help="tasks (Waypoint, auv_env/Waypoint-v0, ...; default all)")
+    p.add_argument("--envs", default="all", help="tasks (Waypoint, auv_env/Waypoint-v1, ...; default all)")
     p.add_argument("--seeds", default="0-4", help="training seeds: a list and/or ranges, e.g. 0,1 or 0-4 (default 0-4)")
     p.add_argument("--timesteps", help="training steps of every run (default: 2,000,000 PPO, 300,000 SAC)")
     p.add_argument("--root", default=str(DEFAULT_ROOT), help="folder of the run folders (default: runs/mpc_vs_rl)")
@@ -175,7 +175,7 @@ def parse_variants(text: str) -> tuple[str, ...]:
 
 
 def parse_envs(text: str) -> tuple[str, ...]:
-    """Comma-separated tasks (``Waypoint``, ``Waypoint-v0`` or the id) -> env ids; ``all`` = every task."""
+    """Comma-separated tasks (``Waypoint``, ``Waypoint-v1`` or the id) -> env ids; ``all`` = every task."""
     known = task_envs()
     if text.strip() == "all":
         return tuple(known.values())

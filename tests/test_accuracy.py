@@ -18,7 +18,7 @@ from auv_env.core import DIVERGED_PENALTY
 from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 
-IDS = ("auv_env/Waypoint-v0", "auv_env/PathFollowing-v0", "auv_env/DepthHeading-v0", "auv_env/StationKeeping-v0")
+IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v1", "auv_env/StationKeeping-v1")
 #: The strongest settings the environments accept that the accuracy claim covers (constant inputs over a step).
 STRESS = {"perturbation": 0.5, "current": {"kind": "constant", "speed": [0.7, 1.0]},
           "disturbance": {"kind": "constant", "low": -40.0, "high": 40.0}}
@@ -37,7 +37,7 @@ def _velocity_error(step, reference):
 
 def test_issue_reproduction_no_divergence():
     """perturbation 0.5, seed 28, constant [1, 0, 1]: the yaw rate ran away to 1e55 and NaN left the env."""
-    env = gym.make("auv_env/DepthHeading-v0", perturbation=0.5)
+    env = gym.make("auv_env/DepthHeading-v1", perturbation=0.5)
     env.reset(seed=28)
     for _ in range(600):
         obs, reward, terminated, truncated, info = env.step(np.array([1.0, 0.0, 1.0], dtype=np.float32))
@@ -130,7 +130,7 @@ def test_vector_env_under_stress_is_finite_and_equals_single_envs(env_id):
 
 
 def test_substeps_is_the_minimum():
-    env = gym.make("auv_env/Waypoint-v0", substeps=8, disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", substeps=8, disturbance=None)
     env.reset(seed=0)
     before = env.unwrapped.state
     env.step(np.array([1.0, 0.0, 0.5], dtype=np.float32))
@@ -151,7 +151,7 @@ def _force_divergence(monkeypatch):
 
 def test_divergence_guard_single_env(monkeypatch):
     _force_divergence(monkeypatch)
-    env = gym.make("auv_env/DepthHeading-v0", perturbation=0.5)
+    env = gym.make("auv_env/DepthHeading-v1", perturbation=0.5)
     env.reset(seed=28)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -171,7 +171,7 @@ def test_divergence_guard_single_env(monkeypatch):
 def test_divergence_guard_vector_env(monkeypatch):
     _force_divergence(monkeypatch)
     n = 4
-    venv = gym.make_vec("auv_env/DepthHeading-v0", num_envs=n, vectorization_mode="vector_entry_point",
+    venv = gym.make_vec("auv_env/DepthHeading-v1", num_envs=n, vectorization_mode="vector_entry_point",
                         perturbation=0.5)
     venv.reset(seed=28)
     diverged = np.zeros(n, dtype=bool)
@@ -189,7 +189,7 @@ def test_divergence_guard_vector_env(monkeypatch):
 
 
 def test_failure_reason_broaching():
-    env = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     env.reset(seed=0)
     for _ in range(300):
         _, _, terminated, truncated, info = env.step(np.array([0.0, -1.0, 0.0], dtype=np.float32))
@@ -220,3 +220,21 @@ def test_prediction_substeps_meet_the_bound_in_closed_loop():
             if terminated or truncated:
                 break
     assert worst < dynamics.RK4_TOLERANCE
+
+
+def test_v0_ids_keep_the_legacy_fixed_step_integrator():
+    """v0 stays registered (published results) with one RK4 step per period; v1 is the accurate default."""
+    legacy = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    current = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    assert legacy.unwrapped.simulation.integrator == "fixed" and current.unwrapped.simulation.integrator == "adaptive"
+    for env in (legacy, current):
+        env.reset(seed=5)
+    before = legacy.unwrapped.state
+    np.testing.assert_array_equal(before, current.unwrapped.state)  # same episode draws
+    action = np.array([1.0, 0.3, 1.0], dtype=np.float32)
+    legacy.step(action)
+    current.step(action)
+    u = legacy.unwrapped
+    np.testing.assert_allclose(u.state, dynamics.rk4_step(before, u.tau, u.coefficients, 0.2), rtol=1e-12, atol=1e-12)
+    ref = _reference(before, u.tau, u.coefficients, 0.2, 0.0, None)
+    assert _velocity_error(current.unwrapped.state, ref) < dynamics.RK4_TOLERANCE < _velocity_error(u.state, ref)

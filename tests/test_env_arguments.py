@@ -35,7 +35,7 @@ REJECTED = [
 @pytest.mark.parametrize(("kwargs", "name"), REJECTED, ids=[str(k) for k, _ in REJECTED])
 def test_bad_argument_is_rejected_naming_it(kwargs, name):
     with pytest.raises(ValueError, match=name):
-        gym.make("auv_env/Waypoint-v0", **kwargs)
+        gym.make("auv_env/Waypoint-v1", **kwargs)
 
 
 @pytest.mark.parametrize("kwargs", [
@@ -44,7 +44,7 @@ def test_bad_argument_is_rejected_naming_it(kwargs, name):
     {"thruster_lag": np.bool_(False)}, {"max_depth": np.int32(60)},
 ])
 def test_numpy_scalars_are_accepted(kwargs):
-    env = gym.make("auv_env/Waypoint-v0", **kwargs)
+    env = gym.make("auv_env/Waypoint-v1", **kwargs)
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
 
@@ -60,7 +60,7 @@ def test_thruster_ranges(kwargs, name):
 
 
 def test_step_after_the_end_needs_a_reset():
-    env = gym.make("auv_env/Waypoint-v0", time_limit=2)
+    env = gym.make("auv_env/Waypoint-v1", time_limit=2)
     env.reset(seed=0)
     env.step(np.zeros(3, dtype=np.float32))
     _, _, terminated, truncated, _ = env.step(np.zeros(3, dtype=np.float32))
@@ -72,7 +72,7 @@ def test_step_after_the_end_needs_a_reset():
 
 
 def test_render_history_is_bounded():
-    env = gym.make("auv_env/StationKeeping-v0", render_mode="rgb_array", time_limit=100)
+    env = gym.make("auv_env/StationKeeping-v1", render_mode="rgb_array", time_limit=100)
     env.unwrapped.render_history = 30
     env.reset(seed=0)
     for _ in range(60):

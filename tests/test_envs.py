@@ -73,7 +73,7 @@ def test_same_seed_same_trajectory(env_id):
 
 
 def test_randomization_valid_reproducible_and_varies_plant():
-    env = gym.make("auv_env/Waypoint-v0", perturbation=0.4)
+    env = gym.make("auv_env/Waypoint-v1", perturbation=0.4)
     sets = []
     env.reset(seed=0)
     for _ in range(20):
@@ -86,7 +86,7 @@ def test_randomization_valid_reproducible_and_varies_plant():
             assert abs(getattr(s, name) / getattr(nominal, name) - 1) <= 0.4 + 1e-12
     assert len({s.X_u for s in sets}) == 20
     # the plant really changes: same start, same actions, different coefficients -> different motion
-    env2 = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    env2 = gym.make("auv_env/Waypoint-v1", disturbance=None)
     finals = []
     for s in sets[:2]:
         env2.reset(seed=1, options={"coefficients": s})
@@ -132,13 +132,13 @@ def test_covariance_randomization_uses_set_uncertainty():
 
 def test_scripted_controller_reaches_goal_and_driving_away_fails():
     for seed in range(5):
-        env = gym.make("auv_env/Waypoint-v0")
+        env = gym.make("auv_env/Waypoint-v1")
         _, _, terminated, _, info = rollout(env, goal_seeking_action, seed)
         m = info["episode_metrics"]
         assert terminated and m["success"] and info["is_success"]
         assert m["time_to_goal"] == pytest.approx(m["duration"])
         assert m["path_length"] > 9.0  # goals lie 10-30 m away, success radius 1 m: the track is at least that long
-        env = gym.make("auv_env/Waypoint-v0")
+        env = gym.make("auv_env/Waypoint-v1")
         _, rewards, terminated, truncated, info = rollout(env, lambda e: goal_seeking_action(e, away=True), seed)
         assert not info["episode_metrics"]["success"] and not info["is_success"]
         assert math.isnan(info["episode_metrics"]["time_to_goal"])
@@ -146,13 +146,13 @@ def test_scripted_controller_reaches_goal_and_driving_away_fails():
 
 
 def test_nan_action_raises_and_out_of_range_is_clipped():
-    env = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     env.reset(seed=0)
     with pytest.raises(ValueError, match="non-finite"):
         env.step(np.array([np.nan, 0.0, 0.0]))
     with pytest.raises(ValueError, match="3 components"):
         env.step(np.zeros(4))
-    a, b = gym.make("auv_env/Waypoint-v0", disturbance=None), gym.make("auv_env/Waypoint-v0", disturbance=None)
+    a, b = gym.make("auv_env/Waypoint-v1", disturbance=None), gym.make("auv_env/Waypoint-v1", disturbance=None)
     a.reset(seed=0)
     b.reset(seed=0)
     oa = a.step(np.array([5.0, -3.0, 2.0]))[0]
@@ -179,20 +179,20 @@ def test_nan_action_raises_and_out_of_range_is_clipped():
 )
 def test_bad_arguments_raise_at_construction(kwargs, error, pattern):
     with pytest.raises(error, match=pattern):
-        gym.make("auv_env/Waypoint-v0", **kwargs)
+        gym.make("auv_env/Waypoint-v1", **kwargs)
 
 
 def test_coefficients_by_name_path_or_set(tmp_path):
     c = coefficients.load("bluerov2_heavy")
     c.to_toml(tmp_path / "b.toml")
     for spec in ("bluerov2_heavy", str(tmp_path / "b.toml"), c):
-        env = gym.make("auv_env/Waypoint-v0", coefficients=spec)
+        env = gym.make("auv_env/Waypoint-v1", coefficients=spec)
         _, info = env.reset(seed=0)
         assert info["coefficients"] == c and env.unwrapped.coefficients == c
 
 
 def test_documented_attributes_and_info():
-    env = gym.make("auv_env/PathFollowing-v0", path="lawnmower")
+    env = gym.make("auv_env/PathFollowing-v1", path="lawnmower")
     _, info = env.reset(seed=0)
     u = env.unwrapped
     assert u.state.shape == (8,) and u.state.dtype == np.float64
@@ -226,7 +226,7 @@ def test_episode_metrics_at_truncation(env_id):
 
 
 def test_control_energy_and_saturation_metrics():
-    env = auv_env.make("auv_env/Waypoint-v0", max_episode_steps=10, thruster_lag=False, disturbance=None)
+    env = auv_env.make("auv_env/Waypoint-v1", max_episode_steps=10, thruster_lag=False, disturbance=None)
     env.reset(seed=0)
     for _ in range(10):
         _, _, te, tr, info = env.step(np.array([1.0, 0.0, 0.0]))
@@ -237,11 +237,11 @@ def test_control_energy_and_saturation_metrics():
 
 
 def test_thruster_lag_delays_response():
-    env = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     env.reset(seed=0)
     env.step(np.array([1.0, 0.0, 0.0]))
     tau_lag = env.unwrapped.tau[0]
-    env2 = gym.make("auv_env/Waypoint-v0", disturbance=None, thruster_lag=False)
+    env2 = gym.make("auv_env/Waypoint-v1", disturbance=None, thruster_lag=False)
     env2.reset(seed=0)
     env2.step(np.array([1.0, 0.0, 0.0]))
     assert env2.unwrapped.tau[0] == pytest.approx(40.0)
@@ -251,10 +251,10 @@ def test_thruster_lag_delays_response():
 
 
 def test_observe_disturbance_option():
-    env = gym.make("auv_env/StationKeeping-v0", observe_disturbance=True,
+    env = gym.make("auv_env/StationKeeping-v1", observe_disturbance=True,
                    disturbance={"kind": "constant", "low": 4.0, "high": 4.0})
     obs, _ = env.reset(seed=0)
-    base = gym.make("auv_env/StationKeeping-v0").observation_space.shape[0]
+    base = gym.make("auv_env/StationKeeping-v1").observation_space.shape[0]
     assert obs.shape == (base + 3,)
     assert obs[-3] == pytest.approx(0.4)
 

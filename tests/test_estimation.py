@@ -202,7 +202,7 @@ def test_cli_workflow(tmp_path, capsys):
     est = coefficients.load(out)
     assert est.uncertainty is not None and len(est.uncertainty.names) == 12
     assert len(list(plots.glob("*.png"))) == 8
-    env = gym.make("auv_env/Waypoint-v0", coefficients=str(out), randomization={"covariance": {"scale": 2.0}})
+    env = gym.make("auv_env/Waypoint-v1", coefficients=str(out), randomization={"covariance": {"scale": 2.0}})
     _, info = env.reset(seed=0)
     assert info["coefficients"] != est
     assert cli(["show", str(out), "--speed", "0.5"]) == 0

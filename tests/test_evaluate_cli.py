@@ -10,7 +10,7 @@ import yaml
 import agents.evaluate as ev
 from agents.evaluate import evaluate, main, set_env_path
 
-ENV = "auv_env/Waypoint-v0"
+ENV = "auv_env/Waypoint-v1"
 STEPS = ["--max-episode-steps", "15", "--episodes", "2", "--seed", "3"]
 
 
@@ -90,7 +90,7 @@ def _existing_csv(tmp_path):
 
 
 CASES = {
-    "bad env id": lambda p: ["--controller", "pid", "--env", "auv_env/Nope-v0"],
+    "bad env id": lambda p: ["--controller", "pid", "--env", "auv_env/Nope-v1"],
     "env without namespace": lambda p: ["--controller", "pid", "--env", "Waypoint"],
     "missing model": lambda p: ["--controller", str(p / "missing.zip")],
     "corrupt zip": _corrupt_zip,

@@ -19,7 +19,7 @@ from auv_env.env import AUVEnv
 from auv_env.ops import wrap_angle
 from auv_env.sensing import FilterSettings, NavigationFilter, make_navigation
 
-WAYPOINT = "auv_env/Waypoint-v0"
+WAYPOINT = "auv_env/Waypoint-v1"
 
 
 def drive(env, controller, seed, steps):

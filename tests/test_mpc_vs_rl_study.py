@@ -15,7 +15,7 @@ from agents.study.spec import load_study, study_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
-ENV_IDS = ("auv_env/Waypoint-v0", "auv_env/PathFollowing-v0", "auv_env/DepthHeading-v0", "auv_env/StationKeeping-v0")
+ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v1", "auv_env/StationKeeping-v1")
 MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-oracle": {"oracle": True},
                "los-pid": {}}
 
@@ -87,7 +87,7 @@ def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
 
 
 def test_full_study_names_the_missing_run_folder():
-    with pytest.raises(ValueError, match=r"controllers\[4\]\.path.*ppo_nominal/Waypoint-v0/seed0"):
+    with pytest.raises(ValueError, match=r"controllers\[4\]\.path.*ppo_nominal/Waypoint-v1/seed0"):
         study_from_dict(yaml.safe_load((STUDIES / "mpc_vs_rl.yaml").read_text()), "mpc_vs_rl.yaml",
                         STUDIES / "nowhere")
 
@@ -98,7 +98,7 @@ def test_quick_study_has_the_full_structure_at_ci_size():
     assert [c["name"] for c in quick["controllers"]] == [c["name"] for c in full["controllers"] if "path" not in c]
     assert [s["stressor"] for s in quick["sweeps"]] == [s["stressor"] for s in full["sweeps"]]
     assert set(quick["scenarios"]) < set(full["scenarios"]) and {e.name for e in study.envs} == {
-        "StationKeeping-v0", "PathFollowing-v0"}
+        "StationKeeping-v1", "PathFollowing-v1"}
     assert study.oracle == "nmpc-oracle" and len(study.tasks()) <= 200
 
 
@@ -129,7 +129,7 @@ def test_dry_run_lists_every_training_command(tmp_path, capsys, monkeypatch):
     assert not (tmp_path / "r").exists()  # a dry run writes nothing
 
     code, out, _ = _run_script(["--dry-run", "--root", "r", "--variants", "sac,ppo_memory", "--envs",
-                                "DepthHeading,auv_env/Waypoint-v0", "--seeds", "1-2", "--timesteps", "1000"], capsys)
+                                "DepthHeading,auv_env/Waypoint-v1", "--seeds", "1-2", "--timesteps", "1000"], capsys)
     argv = [shlex.split(line) for line in out.splitlines()]
     assert code == 0 and len(argv) == 2 * 2 * 2
     assert [a[a.index("--algo") + 1] for a in argv] == ["sac"] * 4 + ["recurrent_ppo"] * 4
@@ -167,14 +167,14 @@ def test_command_line_exit_status(tmp_path):
 
 def test_unfinished_or_foreign_folders_are_refused(tmp_path, capsys):
     args = ["--variants", "ppo_rand", "--envs", "Waypoint", "--seeds", "0", "--root", tmp_path, "--dry-run"]
-    folder = script.run_folder(tmp_path, "ppo_rand", "auv_env/Waypoint-v0", 0)
+    folder = script.run_folder(tmp_path, "ppo_rand", "auv_env/Waypoint-v1", 0)
     folder.mkdir(parents=True)
     (folder / "notes.txt").write_text("mine")
     code, _, err = _run_script(args, capsys)
     assert code == 2 and "no readable meta.json" in err
     (folder / "notes.txt").unlink()
     (folder / "meta.json").write_text(json.dumps({"status": "interrupted", "timesteps": 5000}))
-    (folder / "config.yaml").write_text(yaml.safe_dump({"algorithm": "ppo", "env_id": "auv_env/Waypoint-v0", "seed": 0,
+    (folder / "config.yaml").write_text(yaml.safe_dump({"algorithm": "ppo", "env_id": "auv_env/Waypoint-v1", "seed": 0,
                                                         "hyperparameters": {"n_timesteps": 2_000_000}}))
     code, _, err = _run_script(args, capsys)
     assert code == 2 and "5000 of 2000000" in err and "--resume" in err
@@ -194,7 +194,7 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     one = ["--variants", "ppo_nominal", "--envs", "StationKeeping", "--seeds", "0", "--root", root]
     code, out, err = _run_script([*one, "--timesteps", 4096, "--eval-episodes", 1], capsys)
     assert code == 0, err
-    run = script.run_folder(root, "ppo_nominal", "auv_env/StationKeeping-v0", 0)
+    run = script.run_folder(root, "ppo_nominal", "auv_env/StationKeeping-v1", 0)
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["algorithm"] == "ppo" and config["seed"] == 0
     env_kwargs = config["hyperparameters"]["env_kwargs"]
@@ -223,9 +223,9 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     finally:
         store.close()
     assert len(rows) == total
-    assert {r["env"] for r in rows if r["controller"].startswith("ppo")} == {"StationKeeping-v0"}
+    assert {r["env"] for r in rows if r["controller"].startswith("ppo")} == {"StationKeeping-v1"}
     report = (out_dir / "report.md").read_text()
-    for text in ("## StationKeeping-v0", "## PathFollowing-v0", "normalised to the oracle `nmpc-oracle`",
+    for text in ("## StationKeeping-v1", "## PathFollowing-v1", "normalised to the oracle `nmpc-oracle`",
                  "Sweep `navigation-noise`", "| ppo-nominal.StationKeeping.s0 | nmpc |"):
         assert text in report
 
@@ -242,6 +242,6 @@ def test_ray_backend_runs_each_command_as_a_task(tmp_path, capsys, monkeypatch):
                                   "--backend", "ray", "--jobs", "2"], capsys)
     assert code == 1 and "1 run(s) failed" in err and out.count("done  ") == 2 and "FAILED (exit 3)" in out
     for seed in range(3):
-        assert script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v0", seed).is_dir()
-        log = (tmp_path / "logs" / f"sac_Waypoint-v0_seed{seed}.log").read_text()
+        assert script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v1", seed).is_dir()
+        log = (tmp_path / "logs" / f"sac_Waypoint-v1_seed{seed}.log").read_text()
         assert f"--seed {seed}" in log and f"trained {seed}" in log

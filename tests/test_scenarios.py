@@ -68,7 +68,7 @@ def test_check_env_at_every_level(env_id, level):
 @pytest.mark.parametrize("k", [1, 2, 3])
 @pytest.mark.parametrize("action_mode", ["wrench", "thrusters"])
 def test_a_delayed_action_arrives_exactly_k_steps_late(k, action_mode):
-    env = gym.make("auv_env/Waypoint-v0", delay=k, action_mode=action_mode, thruster_lag=False,
+    env = gym.make("auv_env/Waypoint-v1", delay=k, action_mode=action_mode, thruster_lag=False,
                    disturbance=None).unwrapped
     env.reset(seed=0)
     dim = env.action_space.shape[0]
@@ -86,7 +86,7 @@ def test_a_delayed_action_arrives_exactly_k_steps_late(k, action_mode):
 
 
 def test_explicit_keywords_override_the_level_and_are_recorded():
-    env = gym.make("auv_env/StationKeeping-v0", scenario="hard", delay=0, success_radius=3.0).unwrapped
+    env = gym.make("auv_env/StationKeeping-v1", scenario="hard", delay=0, success_radius=3.0).unwrapped
     _, info = env.reset(seed=0)
     table = level_table("station_keeping", "hard")
     desc = env.simulation.describe()
@@ -96,7 +96,7 @@ def test_explicit_keywords_override_the_level_and_are_recorded():
     assert desc["task"]["success_radius"] == 3.0 and desc["task"]["hold_time"] == table["hold_time"]
     assert desc["scenario"]["current"]["mean_speed"] == table["current"]["mean_speed"]
     with pytest.raises(ValueError, match="scenario"):
-        gym.make("auv_env/Waypoint-v0", scenario="brutal")
+        gym.make("auv_env/Waypoint-v1", scenario="brutal")
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -107,17 +107,17 @@ def test_explicit_keywords_override_the_level_and_are_recorded():
 ])
 def test_bad_stressor_arguments_name_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        gym.make("auv_env/Waypoint-v0", **kwargs)
+        gym.make("auv_env/Waypoint-v1", **kwargs)
 
 
 def test_numpy_scalars_are_accepted():
-    env = gym.make("auv_env/Waypoint-v0", delay=np.int64(2), loads=np.float32(0.1), mismatch=np.float64(1.5))
+    env = gym.make("auv_env/Waypoint-v1", delay=np.int64(2), loads=np.float32(0.1), mismatch=np.float64(1.5))
     env.reset(seed=0)
     assert env.unwrapped.pending_actions.shape == (2, 3)
 
 
 def test_observation_comes_from_the_navigation_estimate_not_the_truth():
-    env = gym.make("auv_env/DepthHeading-v0", navigation={"depth_std": 2.0, "dvl_std": 0.2}, disturbance=None)
+    env = gym.make("auv_env/DepthHeading-v1", navigation={"depth_std": 2.0, "dvl_std": 0.2}, disturbance=None)
     obs, _ = env.reset(seed=0)
     u = env.unwrapped
     max_depth = u.simulation.max_depth
@@ -129,14 +129,14 @@ def test_observation_comes_from_the_navigation_estimate_not_the_truth():
         assert u.measurements["depth"] == pytest.approx(est[2])
     assert abs(est[2] - truth[2]) > 1e-3  # it is not the truth
     # the reward and the metrics use the truth: same as with perfect navigation under the same actions
-    a, _ = _episode(gym.make("auv_env/DepthHeading-v0", disturbance=None), 4, 50, [np.zeros(3)] * 50)
-    b, _ = _episode(gym.make("auv_env/DepthHeading-v0", disturbance=None, navigation="hard"), 4, 50,
+    a, _ = _episode(gym.make("auv_env/DepthHeading-v1", disturbance=None), 4, 50, [np.zeros(3)] * 50)
+    b, _ = _episode(gym.make("auv_env/DepthHeading-v1", disturbance=None, navigation="hard"), 4, 50,
                     [np.zeros(3)] * 50)
     np.testing.assert_allclose([x[-1] for x in a[1:]], [x[-1] for x in b[1:]], rtol=0, atol=0)
 
 
 def test_thruster_failure_happens_in_the_window_and_loads_stay_in_range():
-    env = gym.make("auv_env/StationKeeping-v0", loads={"surge": 0.2, "heave": 0.1, "yaw": 0.3},
+    env = gym.make("auv_env/StationKeeping-v1", loads={"surge": 0.2, "heave": 0.1, "yaw": 0.3},
                    thruster_faults={"failure": 0.0, "failure_time": (4.0, 6.0)}).unwrapped
     authority = np.array(env.simulation.thruster_model.tau_pos)
     for seed in range(5):
@@ -155,7 +155,7 @@ def test_thruster_failure_happens_in_the_window_and_loads_stay_in_range():
 def test_waves_move_a_passive_vehicle_with_the_orbital_velocity():
     # A neutrally buoyant vehicle without thrust, in a regular wave, moves with the water (up to damping lag).
     waves = {"height": 1.0, "period": 8.0, "direction": 0.0, "spectrum": "regular"}
-    env = gym.make("auv_env/DepthHeading-v0", waves=waves, disturbance=None, thruster_lag=False,
+    env = gym.make("auv_env/DepthHeading-v1", waves=waves, disturbance=None, thruster_lag=False,
                    coefficients=auv_env.core.coefficient_sets.resolve("hong2022").with_values(buoyancy=162.0))
     env.reset(seed=0)
     u = env.unwrapped
@@ -178,9 +178,9 @@ def test_waves_evaluated_twice_per_step_stay_close_to_every_stage():
     import copy
 
     waves = {"height": 2.0, "period": 4.5, "direction": 0.3, "spectrum": "regular"}
-    exact = gym.make("auv_env/DepthHeading-v0", waves={**waves, "evaluation": "stage"}, disturbance=None,
+    exact = gym.make("auv_env/DepthHeading-v1", waves={**waves, "evaluation": "stage"}, disturbance=None,
                      depth_range=(3.0, 3.0)).unwrapped
-    fast = gym.make("auv_env/DepthHeading-v0", waves=waves, disturbance=None, depth_range=(3.0, 3.0)).unwrapped
+    fast = gym.make("auv_env/DepthHeading-v1", waves=waves, disturbance=None, depth_range=(3.0, 3.0)).unwrapped
     exact.reset(seed=1)
     fast.reset(seed=1)
     k = (2 * math.pi / 4.5) ** 2 / 9.81
@@ -200,7 +200,7 @@ def test_copies_continue_identically_with_every_stressor():
     import copy
     import pickle
 
-    env = gym.make("auv_env/StationKeeping-v0", **EVERYTHING)
+    env = gym.make("auv_env/StationKeeping-v1", **EVERYTHING)
     env.reset(seed=3)
     for _ in range(130):  # past the first refill of both noise blocks
         env.step(np.zeros(3))

@@ -260,7 +260,7 @@ def test_level_tables_are_ordered():
         assert delays == sorted(delays) and ks == sorted(ks) and loads == sorted(loads)
         speeds = [0.0 if not isinstance(r["current"], dict) else r["current"]["mean_speed"] for r in rows[1:]]
         assert speeds == sorted(speeds)
-    assert level_table("auv_env/Waypoint-v0", "hard") == level_table("waypoint", "hard")
+    assert level_table("auv_env/Waypoint-v1", "hard") == level_table("waypoint", "hard")
     with pytest.raises(ValueError, match="scenario"):
         level_table("waypoint", "insane")
 

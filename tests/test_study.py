@@ -29,7 +29,7 @@ TIMING = {"id", "wall_time", "worker", "finished", "solve_time_mean", "solve_tim
 SMALL = {  # 2 controllers x 1 task x 2 levels x 4 episodes
     "name": "small", "episodes": 4, "seed": 5, "max_episode_steps": 40,
     "controllers": ["pid", {"name": "pid-slow", "type": "pid", "options": {"cruise_speed": 0.5}}],
-    "envs": ["auv_env/Waypoint-v0"],
+    "envs": ["auv_env/Waypoint-v1"],
     "scenarios": ["nominal", {"name": "mismatch", "kwargs": {"perturbation": 0.3}}],
     "sweeps": [{"stressor": "disturbance.std", "values": [1.0, 6.0], "base": {"disturbance": "ou"}}],
     "compare": [["pid-slow", "pid"]],
@@ -59,7 +59,7 @@ def small_run(tmp_path_factory):
 
 def test_rows_are_run_episodes_on_the_same_seeds(small_run):
     rows = [r for r in _rows(small_run) if r["controller"] == "pid-slow" and r["scenario"] == "mismatch"]
-    env = auv_env.make("auv_env/Waypoint-v0", max_episode_steps=40, perturbation=0.3)
+    env = auv_env.make("auv_env/Waypoint-v1", max_episode_steps=40, perturbation=0.3)
     direct = run_episodes(make_controller("pid", env, cruise_speed=0.5), env, 4, 5)["rows"]
     assert [r["seed"] for r in rows] == [5, 6, 7, 8]
     for stored, ref in zip(rows, direct):
@@ -131,18 +131,18 @@ def test_folder_refuses_another_study_and_a_rerun_without_resume(small_run, caps
     foreign.mkdir()
     sqlite3.connect(foreign / "results.sqlite").execute("CREATE TABLE mine (x)").connection.commit()
     before = (foreign / "results.sqlite").read_bytes()
-    for args in (["report", str(foreign)], ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--out",
+    for args in (["report", str(foreign)], ["--controllers", "pid", "--envs", "auv_env/Waypoint-v1", "--out",
                                             str(foreign), "--resume"]):
         assert main(args) == 2
     assert (foreign / "results.sqlite").read_bytes() == before
 
 
 @pytest.mark.parametrize("args", [
-    ["--controllers", "pid,no/such/run", "--envs", "auv_env/Waypoint-v0"],
-    ["--controllers", "pid", "--envs", "auv_env/Nope-v0"],
-    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--scenarios", "no-such-level"],
-    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--env-kwarg", "bogus=1"],
-    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v0", "--episodes", "0"],
+    ["--controllers", "pid,no/such/run", "--envs", "auv_env/Waypoint-v1"],
+    ["--controllers", "pid", "--envs", "auv_env/Nope-v1"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v1", "--scenarios", "no-such-level"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v1", "--env-kwarg", "bogus=1"],
+    ["--controllers", "pid", "--envs", "auv_env/Waypoint-v1", "--episodes", "0"],
 ])
 def test_unknown_controller_or_env_fails_before_any_episode(args, tmp_path, capsys):
     out = tmp_path / "out"
@@ -153,33 +153,33 @@ def test_unknown_controller_or_env_fails_before_any_episode(args, tmp_path, caps
 
 
 BAD = [
-    ({"envs": ["auv_env/Waypoint-v0"]}, "controllers: missing"),
-    ({"controllers": "pid", "envs": ["auv_env/Waypoint-v0"]}, "controllers: expected a non-empty list"),
-    ({"controllers": [{"type": "lqr"}], "envs": ["auv_env/Waypoint-v0"]}, "controllers[0].type"),
-    ({"controllers": [{"type": "pid", "options": {"gain": 1}}], "envs": ["auv_env/Waypoint-v0"]},
+    ({"envs": ["auv_env/Waypoint-v1"]}, "controllers: missing"),
+    ({"controllers": "pid", "envs": ["auv_env/Waypoint-v1"]}, "controllers: expected a non-empty list"),
+    ({"controllers": [{"type": "lqr"}], "envs": ["auv_env/Waypoint-v1"]}, "controllers[0].type"),
+    ({"controllers": [{"type": "pid", "options": {"gain": 1}}], "envs": ["auv_env/Waypoint-v1"]},
      "controllers[0].options.gain"),
-    ({"controllers": [{"type": "mpc", "options": {"horizon": 0}}], "envs": ["auv_env/Waypoint-v0"]},
+    ({"controllers": [{"type": "mpc", "options": {"horizon": 0}}], "envs": ["auv_env/Waypoint-v1"]},
      "controllers[0].options"),
-    ({"controllers": ["pid", "pid"], "envs": ["auv_env/Waypoint-v0"]}, "controllers[1]"),
-    ({"controllers": ["pid", "./no_such_run"], "envs": ["auv_env/Waypoint-v0"]}, "controllers[1].path"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Nope-v0"]}, "envs[0].id"),
-    ({"controllers": ["pid"], "envs": [{"id": "auv_env/Waypoint-v0", "kwarg": {}}]}, "envs[0].kwarg"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episodes": 0}, "episodes"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "seed": -1}, "seed"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episode": 3}, "episode: unknown key"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "scenarios": ["impossible"]}, "scenarios[0]"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "scenarios": [{"name": "x"}]},
+    ({"controllers": ["pid", "pid"], "envs": ["auv_env/Waypoint-v1"]}, "controllers[1]"),
+    ({"controllers": ["pid", "./no_such_run"], "envs": ["auv_env/Waypoint-v1"]}, "controllers[1].path"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Nope-v1"]}, "envs[0].id"),
+    ({"controllers": ["pid"], "envs": [{"id": "auv_env/Waypoint-v1", "kwarg": {}}]}, "envs[0].kwarg"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "episodes": 0}, "episodes"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "seed": -1}, "seed"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "episode": 3}, "episode: unknown key"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "scenarios": ["impossible"]}, "scenarios[0]"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "scenarios": [{"name": "x"}]},
      "scenarios[0].kwargs"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "current..speed",
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "sweeps": [{"stressor": "current..speed",
                                                                            "values": [1]}]}, "sweeps[0].stressor"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "perturbation",
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "sweeps": [{"stressor": "perturbation",
                                                                            "values": []}]}, "sweeps[0].values"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "sweeps": [{"stressor": "perturbation",
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "sweeps": [{"stressor": "perturbation",
                                                                            "values": {"start": 0, "num": 3}}]},
      "sweeps[0].values.stop"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "compare": [["pid", "ppo"]]}, "compare[0]"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "deadline": -1}, "deadline"),
-    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "oracle": "nmpc"}, "oracle"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "compare": [["pid", "ppo"]]}, "compare[0]"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "deadline": -1}, "deadline"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "oracle": "nmpc"}, "oracle"),
     ([1, 2], "study: expected a mapping"),
 ]
 
@@ -203,7 +203,7 @@ def test_unreadable_study_file_is_one_line(content, tmp_path, capsys):
 
 
 def test_sweep_cells_and_seeds():
-    study = study_from_dict({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v0"], "episodes": 2, "seed": 7,
+    study = study_from_dict({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "episodes": 2, "seed": 7,
                              "sweeps": [{"stressor": "current.speed", "values": {"start": 0, "stop": 0.8, "num": 3},
                                          "base": {"current": "constant"}}]})
     cells = study.cells()
@@ -267,8 +267,8 @@ def test_oracle_normalised_scores_equal_direct_scipy(small_run):
 def test_report_files(small_run):
     path = write_report(small_run, n_resamples=200)
     text = path.read_text()
-    assert "## Waypoint-v0" in text and "Probability of improvement" in text and "Sweep" in text
-    assert (small_run / "figures" / "summary_Waypoint-v0.png").stat().st_size > 0
+    assert "## Waypoint-v1" in text and "Probability of improvement" in text and "Sweep" in text
+    assert (small_run / "figures" / "summary_Waypoint-v1.png").stat().st_size > 0
     assert len((small_run / "episodes.csv").read_text().splitlines()) == 33
 
 
@@ -276,18 +276,18 @@ def test_report_files(small_run):
 def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     run = make_run_folder(tmp_path / "ppo_wp")
     out = tmp_path / "cli"
-    args = ["--controllers", f"pid,{run}", "--envs", "auv_env/Waypoint-v0,auv_env/StationKeeping-v0",
+    args = ["--controllers", f"pid,{run}", "--envs", "auv_env/Waypoint-v1,auv_env/StationKeeping-v1",
             "--sweep", "perturbation=0,0.3", "--episodes", "2", "--max-episode-steps", "10", "--no-progress"]
     assert main([*args, "--out", str(out), "--workers", "1"]) == 0
     rows = _rows(out)
-    assert {(r["controller"], r["env"]) for r in rows} == {("pid", "Waypoint-v0"), ("pid", "StationKeeping-v0"),
-                                                           ("ppo_wp", "Waypoint-v0")}
+    assert {(r["controller"], r["env"]) for r in rows} == {("pid", "Waypoint-v1"), ("pid", "StationKeeping-v1"),
+                                                           ("ppo_wp", "Waypoint-v1")}
     assert sorted({r["value"] for r in rows}) == ["0", "0.3"] and len(rows) == 3 * 2 * 2
     capsys.readouterr()
     assert main([*args, "--out", str(out), "--resume"]) == 0
     assert "nothing to do" in capsys.readouterr().out and len(_rows(out)) == 12
-    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v0"]}],  # 14 observations, not 15
-           "envs": ["auv_env/Waypoint-v0", "auv_env/DepthHeading-v0"], "max_episode_steps": 5}
+    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v1"]}],  # 14 observations, not 15
+           "envs": ["auv_env/Waypoint-v1", "auv_env/DepthHeading-v1"], "max_episode_steps": 5}
     with pytest.raises(StudyError, match="cannot act on this env"):
         run_study(study_from_dict(bad), tmp_path / "bad", progress=False)
     assert not (tmp_path / "bad").exists()
@@ -302,7 +302,7 @@ def test_shipped_study_files_are_valid(name):
 
 
 def test_mpc_solve_times_per_episode_and_deadline_misses(tmp_path):
-    data = {"name": "mpc", "episodes": 2, "max_episode_steps": 10, "deadline": 0.01, "envs": ["auv_env/Waypoint-v0"],
+    data = {"name": "mpc", "episodes": 2, "max_episode_steps": 10, "deadline": 0.01, "envs": ["auv_env/Waypoint-v1"],
             "controllers": [{"name": "nmpc", "type": "mpc", "options": {"horizon": 5, "jit": False}}]}
     run_study(study_from_dict(data), tmp_path / "mpc", workers=1, progress=False, log=lambda _: None)
     rows = _rows(tmp_path / "mpc")

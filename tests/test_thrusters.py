@@ -112,7 +112,7 @@ def test_asymmetric_layout_env_and_controller():
               {"name": "starboard", "position": (-0.25, 0.2, 0.0), "direction": (1, 0, 0), "max_force": 24.0,
                "min_force": -10.0},
               {"name": "vertical", "position": (0.0, 0.0, 0.0), "direction": (0, 0, 1), "max_force": 30.0}]
-    env = gym.make("auv_env/Waypoint-v0", thrusters=layout, disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", thrusters=layout, disturbance=None)
     controller = LOSPIDController(env)
     reached = 0
     for seed in range(3):

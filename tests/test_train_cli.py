@@ -24,7 +24,7 @@ TINY_HP = {"n_steps": 32, "batch_size": 64, "n_epochs": 1, "eval_freq": 64, "pol
 
 
 def _tiny_run(folder, steps=128, **kw):
-    return train("ppo", "auv_env/Waypoint-v0", overrides=TINY_HP, timesteps=steps, n_envs=2, seed=3,
+    return train("ppo", "auv_env/Waypoint-v1", overrides=TINY_HP, timesteps=steps, n_envs=2, seed=3,
                  run_dir=str(folder), baselines=(), eval_episodes=1, progress_bar=False,
                  env_overrides={"time_limit": 40}, **kw)
 
@@ -53,7 +53,7 @@ BAD = [
     (["--hp", "gamma"], "KEY=VALUE"),
     (["--threads", "0"], "--threads"),
     (["--device", "bogus"], "--device"),
-    (["--env", "auv_env/Nope-v0"], "Nope"),
+    (["--env", "auv_env/Nope-v1"], "Nope"),
     (["--env", "CartPole-v1"], "CartPole"),
     (["--algo", "dqn"], "dqn"),
     (["--seed", "-1"], "--seed"),
@@ -77,7 +77,7 @@ def test_every_mistake_is_one_line_and_leaves_nothing(tmp_path, monkeypatch, cap
 def test_malformed_config_files(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     cases = {"broken.yaml": "default: {n_envs: [1,\n", "list.yaml": "- 1\n- 2\n",
-             "nodefault.yaml": "auv_env/Waypoint-v0: {}\n", "badentry.yaml": "default: {}\nauv_env/Waypoint-v0: 3\n",
+             "nodefault.yaml": "auv_env/Waypoint-v1: {}\n", "badentry.yaml": "default: {}\nauv_env/Waypoint-v1: 3\n",
              "binary.yaml": b"\xff\xfe\x00bad"}
     for name, text in cases.items():
         path = tmp_path.parent / f"{tmp_path.name}-{name}"
@@ -108,8 +108,8 @@ def test_existing_run_folder_is_never_touched(tmp_path, capsys):
 
 
 def test_default_run_folders_are_unique_and_exclusive(tmp_path):
-    a = create_run_folder(None, "ppo_Waypoint-v0_20260101-000000_s0", root=tmp_path)
-    b = create_run_folder(None, "ppo_Waypoint-v0_20260101-000000_s0", root=tmp_path)  # same second
+    a = create_run_folder(None, "ppo_Waypoint-v1_20260101-000000_s0", root=tmp_path)
+    b = create_run_folder(None, "ppo_Waypoint-v1_20260101-000000_s0", root=tmp_path)  # same second
     assert a != b and a.is_dir() and b.is_dir() and b.name.endswith("-2")
     assert (a / "config.yaml").exists()  # the claim
     given = tmp_path / "given"
@@ -124,7 +124,7 @@ def test_resume_refuses_what_would_change_the_run(tmp_path, capsys):
     before = _tree(folder)
     other = tmp_path / "other.yaml"
     other.write_text("default: {n_timesteps: 1000, n_envs: 2, n_steps: 16}\n")
-    for args, named in [(["--algo", "sac"], "--algo"), (["--env", "auv_env/DepthHeading-v0"], "--env"),
+    for args, named in [(["--algo", "sac"], "--algo"), (["--env", "auv_env/DepthHeading-v1"], "--env"),
                         (["--n-envs", "4"], "--n-envs"), (["--hp", "gamma=0.5"], "gamma"),
                         (["--eval-episodes", "3"], "--eval-episodes"), (["--perturbation", "0.3"], "perturbation"),
                         (["--seed", "9"], "--seed"), (["--config", str(other)], "--config"),

@@ -55,7 +55,7 @@ def test_best_model_is_paired_with_its_normalizer(tmp_path):
     # VecNormalize counts every observation it saw: 1e-4 + n_envs (first reset) + one per env step. The best
     # model's statistics must be those of the step of the best evaluation (first maximum), the final ones those
     # of the last step.
-    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v0", 256)
+    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v1", 256)
     history = np.load(folder / "evaluations.npz")
     best_step = history["timesteps"][int(np.argmax(history["results"].mean(axis=1)))]
     best = load_policy(folder, which="best").normalizer.obs_rms.count
@@ -65,7 +65,7 @@ def test_best_model_is_paired_with_its_normalizer(tmp_path):
 
 
 def test_resume_continues_the_timestep_counter(tmp_path):
-    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v0", 128)
+    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v1", 128)
     assert load_policy(folder, which="final").model.num_timesteps == 128
     train(resume=str(folder), timesteps=256, baselines=(), progress_bar=False)
     assert load_policy(folder, which="final").model.num_timesteps == 256
@@ -73,7 +73,7 @@ def test_resume_continues_the_timestep_counter(tmp_path):
 
 
 def test_off_policy_resume_restores_the_replay_buffer(tmp_path):
-    folder = _train(tmp_path, "sac", "auv_env/Waypoint-v0", 64)
+    folder = _train(tmp_path, "sac", "auv_env/Waypoint-v1", 64)
     assert (folder / "replay_buffer.pkl").exists()
     train(resume=str(folder), timesteps=96, baselines=(), progress_bar=False)
     from stable_baselines3 import SAC
@@ -84,8 +84,8 @@ def test_off_policy_resume_restores_the_replay_buffer(tmp_path):
 
 
 def test_same_seed_same_first_rollout(tmp_path):
-    a = _train(tmp_path / "a", "ppo", "auv_env/Waypoint-v0", 64)
-    b = _train(tmp_path / "b", "ppo", "auv_env/Waypoint-v0", 64)
+    a = _train(tmp_path / "a", "ppo", "auv_env/Waypoint-v1", 64)
+    b = _train(tmp_path / "b", "ppo", "auv_env/Waypoint-v1", 64)
     pa, pb = load_policy(a, which="final").model.policy, load_policy(b, which="final").model.policy
     for (na, ta), (_, tb) in zip(pa.state_dict().items(), pb.state_dict().items()):
         assert np.array_equal(ta.numpy(), tb.numpy()), na
@@ -93,23 +93,23 @@ def test_same_seed_same_first_rollout(tmp_path):
 
 def test_config_resolution_is_deterministic_and_validated(tmp_path):
     shipped = yaml.safe_load((Path(agents.__file__).parent / "configs" / "ppo.yaml").read_text())
-    c1 = load_config("ppo", "auv_env/DepthHeading-v0")
-    assert c1 == {**shipped["default"], **shipped["auv_env/DepthHeading-v0"]}  # env entry over the default
+    c1 = load_config("ppo", "auv_env/DepthHeading-v1")
+    assert c1 == {**shipped["default"], **shipped["auv_env/DepthHeading-v1"]}  # env entry over the default
     assert c1["gamma"] == 0.98 != shipped["default"]["gamma"]
     c1["policy_kwargs"]["net_arch"].append(7)  # resolving returns copies: the next call is unaffected
-    assert load_config("ppo", "auv_env/DepthHeading-v0")["policy_kwargs"] == shipped["default"]["policy_kwargs"]
-    assert load_config("ppo", "auv_env/Waypoint-v0", overrides={"learning_rate": "lin_1e-3"})["learning_rate"] == \
+    assert load_config("ppo", "auv_env/DepthHeading-v1")["policy_kwargs"] == shipped["default"]["policy_kwargs"]
+    assert load_config("ppo", "auv_env/Waypoint-v1", overrides={"learning_rate": "lin_1e-3"})["learning_rate"] == \
         "lin_1e-3"
     with pytest.raises(ConfigError, match=r"unknown key.*learning_rat\b"):
-        load_config("ppo", "auv_env/Waypoint-v0", overrides={"learning_rat": 1e-3})
+        load_config("ppo", "auv_env/Waypoint-v1", overrides={"learning_rat": 1e-3})
     with pytest.raises(ConfigError, match="n_timesteps"):
-        load_config("sac", "auv_env/Waypoint-v0", overrides={"n_timesteps": -5})
+        load_config("sac", "auv_env/Waypoint-v1", overrides={"n_timesteps": -5})
     with pytest.raises(ConfigError, match="schedule"):
-        load_config("ppo", "auv_env/Waypoint-v0", overrides={"learning_rate": "fast"})
+        load_config("ppo", "auv_env/Waypoint-v1", overrides={"learning_rate": "fast"})
     bad = tmp_path / "bad.yaml"
-    bad.write_text("default: {n_timesteps: 10, n_envs: 1}\nauv_env/Waypoint-v0: {gama: 0.9}\n")
+    bad.write_text("default: {n_timesteps: 10, n_envs: 1}\nauv_env/Waypoint-v1: {gama: 0.9}\n")
     with pytest.raises(ConfigError, match=r"bad\.yaml.*gama"):
-        load_config("ppo", "auv_env/Waypoint-v0", bad)
+        load_config("ppo", "auv_env/Waypoint-v1", bad)
     assert parse_overrides(["policy_kwargs={net_arch: [8, 8]}", "gamma=0.9"]) == {
         "policy_kwargs": {"net_arch": [8, 8]}, "gamma": 0.9}
     with pytest.raises(ConfigError, match="KEY=VALUE"):
@@ -122,14 +122,14 @@ def test_train_cli_errors_are_clear(tmp_path, capsys):
 
 
 def test_run_records_environment_and_randomization(tmp_path):
-    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v0", 64)
+    folder = _train(tmp_path, "ppo", "auv_env/Waypoint-v1", 64)
     config = yaml.safe_load((folder / "config.yaml").read_text())
     assert config["environment"]["randomization"]["coefficients"]["X_u"] == {"relative_uniform": 0.2}
     assert json.loads((folder / "randomization.json").read_text())["coefficients"]["N_rr"]
 
 
 # -- NativeVecEnv --------------------------------------------------------------------------------------------
-def _native_rollout(seed, steps=25, n=3, env_id="auv_env/Waypoint-v0"):
+def _native_rollout(seed, steps=25, n=3, env_id="auv_env/Waypoint-v1"):
     from agents.training import NativeVecEnv
 
     venv = NativeVecEnv(env_id, n, seed, time_limit=7)
@@ -150,7 +150,7 @@ def test_native_vec_env_terminal_observation_is_the_final_observation():
     seed, n = 11, 3
     actions, out, infos = _native_rollout(seed, n=n)
     for i in range(n):
-        env = auv_env.make("auv_env/Waypoint-v0", time_limit=7)
+        env = auv_env.make("auv_env/Waypoint-v1", time_limit=7)
         obs, _ = env.reset(seed=seed + i)
         np.testing.assert_array_equal(out[0][i], obs)
         ends = 0
@@ -185,20 +185,20 @@ def test_native_vec_env_seeding():
 def test_frame_stack_is_saved_and_applied_at_evaluation(tmp_path):
     from stable_baselines3.common.vec_env import DummyVecEnv, VecFrameStack, VecNormalize
 
-    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "frame_stack": 3}, timesteps=128, n_envs=2,
+    folder = train("ppo", "auv_env/Waypoint-v1", overrides={**TINY, "frame_stack": 3}, timesteps=128, n_envs=2,
                    seed=3, run_dir=str(tmp_path / "fs"), baselines=(), eval_episodes=1, progress_bar=False,
                    env_overrides={"time_limit": 40})
     assert yaml.safe_load((folder / "config.yaml").read_text())["hyperparameters"]["frame_stack"] == 3
     policy = load_policy(folder, which="final")
     assert policy.frame_stack == 3 and policy.model.observation_space.shape == (45,)
     # reference: the training wrappers themselves (SB3 VecFrameStack over VecNormalize) feeding the bare model
-    norm = VecNormalize(DummyVecEnv([lambda: auv_env.make("auv_env/Waypoint-v0", time_limit=40)]), training=False,
+    norm = VecNormalize(DummyVecEnv([lambda: auv_env.make("auv_env/Waypoint-v1", time_limit=40)]), training=False,
                         norm_reward=False)
     norm.obs_rms = policy.normalizer.obs_rms
     ref_env = VecFrameStack(norm, 3)
     ref_env.seed(4)
     stacked = ref_env.reset()
-    single = auv_env.make("auv_env/Waypoint-v0", time_limit=40)
+    single = auv_env.make("auv_env/Waypoint-v1", time_limit=40)
     obs, _ = single.reset(seed=4)
     start, ends = True, 0
     for _ in range(50):  # crosses an episode end: the stack restarts in both
@@ -216,14 +216,14 @@ def test_frame_stack_is_saved_and_applied_at_evaluation(tmp_path):
 def test_recurrent_ppo_carries_and_resets_its_state(tmp_path):
     from agents.evaluate import run_episodes
 
-    folder = train("recurrent_ppo", "auv_env/Waypoint-v0",
+    folder = train("recurrent_ppo", "auv_env/Waypoint-v1",
                    overrides={"n_steps": 32, "batch_size": 32, "n_epochs": 1, "eval_freq": 64,
                               "policy_kwargs": {"net_arch": [16], "lstm_hidden_size": 8}},
                    timesteps=64, n_envs=2, seed=3, run_dir=str(tmp_path / "lstm"), baselines=(), eval_episodes=1,
                    progress_bar=False, env_overrides={"time_limit": 20})
     policy = load_policy(folder)
     assert policy.recurrent
-    env = auv_env.make("auv_env/Waypoint-v0", time_limit=20)
+    env = auv_env.make("auv_env/Waypoint-v1", time_limit=20)
     obs, _ = env.reset(seed=0)
     a0, s0 = policy.predict(obs, episode_start=np.array([True]))
     a1, s1 = policy.predict(obs, episode_start=np.array([False]))
@@ -251,7 +251,7 @@ def _scenario_supported():
 def test_scenario_option_reaches_the_env(tmp_path):
     if not _scenario_supported():
         pytest.skip("the env does not accept scenario= yet")
-    run = train("ppo", "auv_env/Waypoint-v0", overrides=TINY, timesteps=64, n_envs=2, seed=3,
+    run = train("ppo", "auv_env/Waypoint-v1", overrides=TINY, timesteps=64, n_envs=2, seed=3,
                 run_dir=str(tmp_path / "moderate"), baselines=(), eval_episodes=1, progress_bar=False,
                 env_overrides={"time_limit": 40, "scenario": "moderate"})
     config = yaml.safe_load((run / "config.yaml").read_text())
@@ -261,7 +261,7 @@ def test_scenario_option_reaches_the_env(tmp_path):
 
 def test_curriculum_trains_in_stages_and_carries_the_normalizer(tmp_path):
     curriculum = [{"env_kwargs": {"perturbation": 0.0}, "until": 128}, {"env_kwargs": {"perturbation": 0.3}}]
-    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "curriculum": curriculum}, timesteps=256,
+    folder = train("ppo", "auv_env/Waypoint-v1", overrides={**TINY, "curriculum": curriculum}, timesteps=256,
                    n_envs=2, seed=3, run_dir=str(tmp_path / "cur"), baselines=(), eval_episodes=1,
                    progress_bar=False, env_overrides={"time_limit": 40})
     meta = json.loads((folder / "meta.json").read_text())
@@ -274,10 +274,10 @@ def test_curriculum_trains_in_stages_and_carries_the_normalizer(tmp_path):
 
     assert run_environment(folder)[1]["perturbation"] == 0.3  # evaluated on the last stage's env
     with pytest.raises(ConfigError, match="until"):
-        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": [{"level": "hard", "until": 0},
+        load_config("ppo", "auv_env/Waypoint-v1", overrides={"curriculum": [{"level": "hard", "until": 0},
                                                                              {"level": "extreme"}]})
     with pytest.raises(ConfigError, match="last curriculum stage"):
-        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": [{"level": "hard", "until": 5}]})
+        load_config("ppo", "auv_env/Waypoint-v1", overrides={"curriculum": [{"level": "hard", "until": 5}]})
 
 
 def test_level_curriculum(tmp_path):
@@ -286,14 +286,14 @@ def test_level_curriculum(tmp_path):
     from agents.runs import run_environment
 
     curriculum = [{"level": "nominal", "until": 64}, {"level": "moderate"}]
-    folder = train("ppo", "auv_env/Waypoint-v0", overrides={**TINY, "curriculum": curriculum}, timesteps=128,
+    folder = train("ppo", "auv_env/Waypoint-v1", overrides={**TINY, "curriculum": curriculum}, timesteps=128,
                    n_envs=2, seed=3, run_dir=str(tmp_path / "levels"), baselines=(), eval_episodes=1,
                    progress_bar=False, env_overrides={"time_limit": 40})
     meta = json.loads((folder / "meta.json").read_text())
     assert [s["level"] for s in meta["curriculum"]] == ["nominal", "moderate"]
     assert run_environment(folder)[1]["scenario"] == "moderate"
     with pytest.raises(ConfigError, match="conflicts with the curriculum"):
-        load_config("ppo", "auv_env/Waypoint-v0", overrides={"curriculum": curriculum,
+        load_config("ppo", "auv_env/Waypoint-v1", overrides={"curriculum": curriculum,
                                                              "env_kwargs": {"scenario": "hard"}})
 
 

@@ -52,7 +52,7 @@ def test_vector_env_equals_single_envs_seeded_alike(env_id):
 
 
 def test_vector_env_equals_single_envs_thrusters_mode_and_lawnmower():
-    ended = _compare_with_single_envs("auv_env/PathFollowing-v0", n=3, steps=120, max_steps=50,
+    ended = _compare_with_single_envs("auv_env/PathFollowing-v1", n=3, steps=120, max_steps=50,
                                       action_mode="thrusters", path="lawnmower", disturbance="sinusoid",
                                       current="constant", thruster_lag=False)
     assert ended >= 6
@@ -60,13 +60,13 @@ def test_vector_env_equals_single_envs_thrusters_mode_and_lawnmower():
 
 def test_vector_noise_blocks_refill_identically():
     # Longer than one noise block (128 steps) without resets.
-    ended = _compare_with_single_envs("auv_env/StationKeeping-v0", n=2, steps=300, max_steps=1000,
+    ended = _compare_with_single_envs("auv_env/StationKeeping-v1", n=2, steps=300, max_steps=1000,
                                       disturbance={"kind": "ou", "std": 1.0})
     assert ended == 0
 
 
 def test_same_step_autoreset():
-    venv = gym.make_vec("auv_env/Waypoint-v0", num_envs=2, vectorization_mode="vector_entry_point",
+    venv = gym.make_vec("auv_env/Waypoint-v1", num_envs=2, vectorization_mode="vector_entry_point",
                         max_episode_steps=5, autoreset_mode="SameStep")
     venv.reset(seed=0)
     for k in range(5):
@@ -80,7 +80,7 @@ def test_same_step_autoreset():
 
 
 def test_vector_bad_actions():
-    venv = gym.make_vec("auv_env/Waypoint-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    venv = gym.make_vec("auv_env/Waypoint-v1", num_envs=2, vectorization_mode="vector_entry_point")
     venv.reset(seed=0)
     with pytest.raises(ValueError, match=r"non-finite.*\[1\]"):
         venv.step(np.array([[0.0, 0.0, 0.0], [np.inf, 0.0, 0.0]]))
@@ -89,7 +89,7 @@ def test_vector_bad_actions():
 
 
 def test_vector_state_and_reference_attributes():
-    venv = gym.make_vec("auv_env/DepthHeading-v0", num_envs=5, vectorization_mode="vector_entry_point")
+    venv = gym.make_vec("auv_env/DepthHeading-v1", num_envs=5, vectorization_mode="vector_entry_point")
     venv.reset(seed=0)
     assert venv.unwrapped.state.shape == (5, 8)
     assert len(venv.unwrapped.reference) == 5 and len(venv.unwrapped.coefficients) == 5

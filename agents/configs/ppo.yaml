@@ -22,14 +22,14 @@ default:
   env_kwargs: {perturbation: 0.2}
 # Waypoint: 64 native-vector envs x 64 steps (same 4096-step rollout, batch and epochs): ~2x the steps/s of
 # 16 x 256, equal success at 98k steps (benchmarks/ppo_throughput.py; 95 % vs 100 % at 49k, 2 seeds).
-auv_env/Waypoint-v0:
+auv_env/Waypoint-v1:
   n_envs: 64
   n_steps: 64
-auv_env/PathFollowing-v0:
+auv_env/PathFollowing-v1:
   n_timesteps: 1000000
-auv_env/DepthHeading-v0:
+auv_env/DepthHeading-v1:
   n_timesteps: 1000000
   gamma: 0.98
-auv_env/StationKeeping-v0:
+auv_env/StationKeeping-v1:
   n_timesteps: 1000000
   gamma: 0.98

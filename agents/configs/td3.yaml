@@ -16,7 +16,7 @@ default:
   eval_freq: 10000
   eval_episodes: 20
   env_kwargs: {perturbation: 0.2}
-auv_env/Waypoint-v0: {}
-auv_env/DepthHeading-v0: {gamma: 0.98}
-auv_env/PathFollowing-v0: {}
-auv_env/StationKeeping-v0: {gamma: 0.98}
+auv_env/Waypoint-v1: {}
+auv_env/DepthHeading-v1: {gamma: 0.98}
+auv_env/PathFollowing-v1: {}
+auv_env/StationKeeping-v1: {gamma: 0.98}

@@ -13,10 +13,10 @@ A study file is YAML (every key but ``controllers`` and ``envs`` optional)::
       - {name: nmpc, type: mpc, options: {horizon: 20, offset_free: true}}   # options -> MPCController
       - {name: nmpc-oracle, type: mpc, options: {oracle: true}}   # an oracle MPC: the report's normaliser
       - {name: ppo-rand, path: runs/ppo_rand}                      # type policy: a run folder or .zip
-      - {name: ppo-nom, path: runs/ppo_nom/best_model.zip, envs: [Waypoint-v0]}  # envs: where it runs
+      - {name: ppo-nom, path: runs/ppo_nom/best_model.zip, envs: [Waypoint-v1]}  # envs: where it runs
     envs:                             # each: an id or {id, name, kwargs, max_episode_steps}
-      - auv_env/Waypoint-v0
-      - {id: auv_env/StationKeeping-v0, kwargs: {disturbance: none}}
+      - auv_env/Waypoint-v1
+      - {id: auv_env/StationKeeping-v1, kwargs: {disturbance: none}}
     scenarios:                        # each: a level name (env keyword scenario=NAME) or {name, kwargs}
       - nominal                       # (nominal = the env's defaults; default: [nominal] without sweeps)
       - hard

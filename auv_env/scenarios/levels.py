@@ -98,7 +98,7 @@ _TASK: dict[str, dict[str, dict[str, Any]]] = {
 
 
 def task_name(env_id_or_task: Any) -> str:
-    """The task name of an env id (``"auv_env/Waypoint-v0"``), a task name, or a task/env object or class."""
+    """The task name of an env id (``"auv_env/Waypoint-v1"``), a task name, or a task/env object or class."""
     if isinstance(env_id_or_task, str):
         if env_id_or_task in TASK_NAMES:
             return env_id_or_task
