@@ -66,6 +66,7 @@ import numpy as np
 import coefficients as coefficient_sets
 from agents.base import Controller, PlantView
 from auv_env import ops as backend_ops
+from auv_env.identification import equation_error_regressors
 from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 from auv_env.physics.dynamics import ModelParameters, model_parameters
@@ -604,7 +605,7 @@ def compiled(functions: list[ca.Function], flags: str = "-O1") -> list[ca.Functi
 class RecursiveLeastSquares:
     """Online estimate of the 12 hydrodynamic coefficients from Eq. 3's equation errors (adaptive NMPC).
 
-    Regressors: :func:`equation_error_rows`, the identification module's form (``coefficients/identify.py``):
+    Regressors: :func:`equation_error_rows`, the identification module's (:mod:`auv_env.identification`):
     given mass, I_z, W and B, Eq. 3 is linear in the 12 coefficients. Between two control samples the acceleration
     is the velocity difference over the step and every velocity term its trapezoidal mean over the step (second
     order); the input is the delivered mean thrust of the step. Each equation is divided by its nominal inertia, so
@@ -700,35 +701,14 @@ def equation_error_rows(prev: np.ndarray, now: np.ndarray, tau: np.ndarray, dt: 
                         vehicle: Any, sway_disturbance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 3's equation-error regressors over one step: ``A beta = y`` with ``beta`` the :data:`HYDRO_NAMES`.
 
-    The rows are surge, sway, heave and yaw in the identification module's form (``coefficients/identify.py``, no
-    current); accelerations are ``(now - prev) / dt`` and every velocity term the mean of its values at both ends.
-    ``tau`` is the mean wrench ``[tau_X, tau_Z, tau_N]`` over the step.
+    The rows (surge, sway, heave, yaw) are :func:`auv_env.identification.equation_error_regressors`, discretised
+    over the step by the trapezoid: the acceleration is ``(now - prev) / dt`` and every velocity term the mean of
+    its values at both ends (the mean of the rows at both ends). ``tau`` is the mean wrench ``[tau_X, tau_Z,
+    tau_N]`` over the step.
     """
-    u0, v0, w0, r0 = prev[4:8]
-    u1, v1, w1, r1 = now[4:8]
-
-    def mean(fn: Any) -> float:
-        return 0.5 * (fn(u0, v0, w0, r0) + fn(u1, v1, w1, r1))
-
-    du, dv, dw, dr = (u1 - u0) / dt, (v1 - v0) / dt, (w1 - w0) / dt, (r1 - r0) / dt
-    u, v, w, r = mean(lambda u, v, w, r: u), mean(lambda u, v, w, r: v), mean(lambda u, v, w, r: w), \
-        mean(lambda u, v, w, r: r)
-    uu, vv = mean(lambda u, v, w, r: abs(u) * u), mean(lambda u, v, w, r: abs(v) * v)
-    ww, rr = mean(lambda u, v, w, r: abs(w) * w), mean(lambda u, v, w, r: abs(r) * r)
-    vr, ur, uv = mean(lambda u, v, w, r: v * r), mean(lambda u, v, w, r: u * r), mean(lambda u, v, w, r: u * v)
-    m, iz, net = vehicle.mass, vehicle.I_z, vehicle.weight - vehicle.buoyancy
-    col = {n: i for i, n in enumerate(HYDRO_NAMES)}
-    A = np.zeros((4, len(HYDRO_NAMES)))
-    for row, entries in enumerate((
-            {"X_udot": -du, "Y_vdot": vr, "X_u": -u, "X_uu": -uu},
-            {"Y_vdot": -dv, "X_udot": -ur, "Y_v": -v, "Y_vv": -vv},
-            {"Z_wdot": -dw, "Z_w": -w, "Z_ww": -ww},
-            {"N_rdot": -dr, "X_udot": uv, "Y_vdot": -uv, "N_r": -r, "N_rr": -rr})):
-        for name, value in entries.items():
-            A[row, col[name]] = value
-    y = np.array([tau[0] - m * du + m * vr, sway_disturbance - m * dv - m * ur, tau[1] + net - m * dw,
-                  tau[2] - iz * dr])
-    return A, y
+    ends = np.stack([prev[4:8], now[4:8]])
+    A, y = equation_error_regressors(ends, (ends[1] - ends[0]) / dt, tau, vehicle, sway_disturbance)
+    return A.mean(axis=0), y.mean(axis=0)
 
 
 class MPCController(Controller):

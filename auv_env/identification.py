@@ -248,16 +248,60 @@ def _result(method: str, beta: np.ndarray, cov: np.ndarray, fit: dict[str, float
 
 
 # -- equation error ---------------------------------------------------------------------------------------------
-def equation_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet) -> Identification:
-    """Equation-error least squares of the 12 coefficients (mass, I_z, W, B from ``vehicle``).
+#: The rows of Eq. 3's equation error, in the order :func:`equation_error_regressors` returns them.
+EQUATIONS = ("surge", "sway", "heave", "yaw")
 
-    Eq. 3 with the known terms on the right-hand side (no current)::
+
+def equation_error_regressors(velocity: Any, acceleration: Any, tau: Any, vehicle: Any,
+                              sway_disturbance: Any = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 3 as ``A beta = y``, linear in the 12 coefficients ``beta`` (:data:`HYDRODYNAMIC_NAMES`), no current.
+
+    The one statement of which coefficient multiplies which signal (mass, I_z, W and B from ``vehicle``)::
 
         surge: -X_udot u' + Y_vdot v r - X_u u - X_uu |u|u              = tau_X - m u' + m v r
         sway:  -Y_vdot v' - X_udot u r - Y_v v - Y_vv |v|v              = d_Y - m v' - m u r
         heave: -Z_wdot w' - Z_w w - Z_ww |w|w                           = tau_Z + (W - B) - m w'
         yaw:   -N_rdot r' + (X_udot - Y_vdot) u v - N_r r - N_rr |r|r   = tau_N - I_z r'
 
+    The differentiation scheme is the caller's: :func:`equation_error` passes central differences at each sample,
+    the adaptive NMPC's RLS (:func:`agents.mpc.equation_error_rows`) averages the rows at both ends of a step with
+    the step's difference quotient (trapezoid; every entry is linear in its signal, so that is the mean of each
+    term over the step).
+
+    Args:
+        velocity: ``[..., 4]`` body velocities ``u, v, w, r``.
+        acceleration: ``[..., 4]`` their derivatives (broadcast against ``velocity``).
+        tau: ``[..., 3]`` wrench ``tau_X, tau_Z, tau_N``.
+        vehicle: Supplies ``mass``, ``I_z``, ``weight`` and ``buoyancy``.
+        sway_disturbance: Known sway force ``d_Y`` (broadcast).
+
+    Returns:
+        ``A`` of shape ``[..., 4, 12]`` and ``y`` of shape ``[..., 4]``, rows in the order :data:`EQUATIONS`.
+    """
+    vel, acc, tau = (np.asarray(x, dtype=float) for x in (velocity, acceleration, tau))
+    shape = np.broadcast_shapes(vel.shape[:-1], acc.shape[:-1], tau.shape[:-1], np.shape(sway_disturbance))
+    u, v, w, r = (np.broadcast_to(vel[..., j], shape) for j in range(4))
+    du, dv, dw, dr = (np.broadcast_to(acc[..., j], shape) for j in range(4))
+    tx, tz, tn = (np.broadcast_to(tau[..., j], shape) for j in range(3))
+    d = np.broadcast_to(np.asarray(sway_disturbance, dtype=float), shape)
+    m, iz, net = vehicle.mass, vehicle.I_z, vehicle.weight - vehicle.buoyancy
+    col = {name: i for i, name in enumerate(HYDRODYNAMIC_NAMES)}
+    A = np.zeros((*shape, len(EQUATIONS), len(HYDRODYNAMIC_NAMES)))
+    for row, entries in enumerate((
+            {"X_udot": -du, "Y_vdot": v * r, "X_u": -u, "X_uu": -np.abs(u) * u},
+            {"Y_vdot": -dv, "X_udot": -u * r, "Y_v": -v, "Y_vv": -np.abs(v) * v},
+            {"Z_wdot": -dw, "Z_w": -w, "Z_ww": -np.abs(w) * w},
+            {"N_rdot": -dr, "X_udot": u * v, "Y_vdot": -u * v, "N_r": -r, "N_rr": -np.abs(r) * r})):
+        for name, value in entries.items():
+            A[..., row, col[name]] = value
+    y = np.stack([tx - m * du + m * v * r, d - m * dv - m * u * r, tz + net - m * dw, tn - iz * dr], axis=-1)
+    return A, y
+
+
+def equation_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet) -> Identification:
+    """Equation-error least squares of the 12 coefficients (mass, I_z, W, B from ``vehicle``).
+
+    The regressors are :func:`equation_error_regressors` (Eq. 3 with the known terms on the right-hand side).
     Accelerations are second-order central differences on the (possibly irregular) time grid, used only where a
     sample and both neighbours are present; the input at a sample is the mean of the inputs of the intervals
     around it. Each equation is weighted by its residual level from a first pass; the covariance uses the
@@ -283,23 +327,10 @@ def equation_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet) -> Id
     if ok.sum() < MIN_SAMPLES:
         raise CoefficientError(f"identify: only {int(ok.sum())} samples have both neighbours present")
     u, v, w, r, du, dv, dw, dr, tx, tz, tn, d = (x[ok] for x in (u, v, w, r, du, dv, dw, dr, tx, tz, tn, d))
-    m, iz, net = vehicle.mass, vehicle.I_z, vehicle.weight - vehicle.buoyancy
     n = len(u)
-    col = {name: i for i, name in enumerate(HYDRODYNAMIC_NAMES)}
-
-    def block(entries: dict[str, np.ndarray]) -> np.ndarray:
-        A = np.zeros((n, len(HYDRODYNAMIC_NAMES)))
-        for name, values in entries.items():
-            A[:, col[name]] = values
-        return A
-
-    blocks = {
-        "surge": (block({"X_udot": -du, "Y_vdot": v * r, "X_u": -u, "X_uu": -np.abs(u) * u}), tx - m * du + m * v * r),
-        "sway": (block({"Y_vdot": -dv, "X_udot": -u * r, "Y_v": -v, "Y_vv": -np.abs(v) * v}), d - m * dv - m * u * r),
-        "heave": (block({"Z_wdot": -dw, "Z_w": -w, "Z_ww": -np.abs(w) * w}), tz + net - m * dw),
-        "yaw": (block({"N_rdot": -dr, "X_udot": u * v, "Y_vdot": -u * v, "N_r": -r, "N_rr": -np.abs(r) * r}),
-                tn - iz * dr),
-    }
+    A_k, y_k = equation_error_regressors(np.column_stack([u, v, w, r]), np.column_stack([du, dv, dw, dr]),
+                                         np.column_stack([tx, tz, tn]), vehicle, d)
+    blocks = {name: (A_k[:, i, :], y_k[:, i]) for i, name in enumerate(EQUATIONS)}
     A = np.vstack([b[0] for b in blocks.values()])
     y = np.concatenate([b[1] for b in blocks.values()])
     scale = np.linalg.norm(A, axis=0)
@@ -719,7 +750,7 @@ def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt
                      heave_gain: float = 1.0) -> dict[str, np.ndarray]:
     """A free-running trajectory with multi-sine surge, heave and yaw excitation, logged from the env.
 
-    Uses ``DepthHeading-v0`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
+    Uses ``DepthHeading-v1`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
     depth-keeping term (scaled by ``heave_gain``) in the heave input, and random-phase multi-sines of
     0.02-0.5 Hz with amplitudes ``heave_amplitude`` and ``yaw_amplitude`` (normalised actions). The logged
     ``sway_disturbance`` is the truth (drop it to pretend it is unknown). For noisy logs excite harder

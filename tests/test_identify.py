@@ -17,6 +17,24 @@ def clean_log():
     return truth, idn.exciting_rollout(truth, duration=60.0, dt=0.2, seed=2, substeps=4, **idn.STUDY_EXCITATION)
 
 
+def test_equation_error_regressors_are_eq3_of_the_shared_model():
+    # with the true coefficients, A beta = y holds wherever the accelerations are the model's own (random states)
+    from auv_env.physics import dynamics
+
+    truth = idn.random_vehicle(1)
+    rng = np.random.default_rng(0)
+    states = np.column_stack([rng.normal(size=(50, 4)), rng.normal(0.0, [1.0, 0.3, 0.3, 0.3], (50, 4))])
+    tau, dist = rng.normal(0.0, [20.0, 20.0, 5.0], (50, 3)), rng.normal(0.0, 3.0, 50)
+    acc = np.asarray(dynamics.state_derivative(states, tau, truth, sway_disturbance=dist))[:, 4:8]
+    A, y = idn.equation_error_regressors(states[:, 4:8], acc, tau, truth, dist)
+    beta = np.array([getattr(truth, n) for n in HYDRO])
+    assert A.shape == (50, 4, 12) and y.shape == (50, 4)
+    assert np.allclose(A @ beta, y, rtol=1e-12, atol=1e-9 * np.abs(y).max())
+    wrong = beta * np.where(np.arange(12) == 6, 1.1, 1.0)  # Z_ww 10 % off: heave rows only
+    assert np.allclose((A @ wrong - y)[:, [0, 1, 3]], 0.0, atol=1e-9 * np.abs(y).max())
+    assert np.abs((A @ wrong - y)[:, 2]).max() > 1e-3
+
+
 def test_output_error_recovers_a_noise_free_log(clean_log):
     truth, log = clean_log
     result = idn.output_error(log, truth, start=coefficients.load("hong2022"), disturbance=None)
@@ -155,7 +173,7 @@ def test_nmpc_with_the_identified_set_performs_like_the_oracle():
     noisy = idn.add_navigation_noise(log, np.random.default_rng(7))
     identified = idn.identified_set(idn.output_error(noisy, truth, start=coefficients.load("hong2022")), truth,
                                     "identified", "noisy log")
-    env = gym.make("auv_env/StationKeeping-v0", coefficients=truth)
+    env = gym.make("auv_env/StationKeeping-v1", coefficients=truth)
     scores = {}
     for label, model in (("identified", identified), ("oracle", truth)):
         rows = run_episodes(MPCController(env, coefficients=model), env, episodes=3, seed=100)["rows"]

@@ -30,7 +30,7 @@ def test_one_step_prediction_matches_the_adaptive_plant():
     """With the plant's coefficients the MPC's step (prediction_substeps fixed RK4 sub-steps, smooth |.|) agrees with
     the env's adaptive, accurate step: both are within 1e-3 of the exact flow, so within 2e-3 of each other
     (relative, floor 0.01); measured: positions <= 2e-6, velocities <= 1e-3 (yaw rate), thrust exact."""
-    env = gym.make("auv_env/Waypoint-v0", disturbance=None, perturbation=0.3)
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None, perturbation=0.3)
     env.reset(seed=4)
     mpc = MPCController(env, coefficients=env.unwrapped.coefficients, jit=False)
     nmpc = mpc.nmpc
@@ -53,7 +53,7 @@ def test_one_step_prediction_matches_the_adaptive_plant():
 @pytest.fixture(scope="module")
 def warm_problems():
     """States along an IPOPT closed loop (Waypoint, N = 10) with IPOPT's warm-started solutions there."""
-    env = gym.make("auv_env/Waypoint-v0", disturbance=None)
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     ipopt = MPCController(env, horizon=10, solver="ipopt")
     obs, _ = env.reset(seed=7)
     problems = []
@@ -93,7 +93,7 @@ def test_coefficients_are_parameters_no_recompilation(tmp_path, monkeypatch):
     """Switching the coefficient set (oracle on randomised plants, or explicitly) changes the plan, not the build:
     no new compiled library appears, and a switch plus a solve costs a small fraction of the (cached) build."""
     monkeypatch.setenv("AUV_ENV_CACHE", str(tmp_path))
-    env = gym.make("auv_env/Waypoint-v0", perturbation=0.4)
+    env = gym.make("auv_env/Waypoint-v1", perturbation=0.4)
     start = time.perf_counter()
     oracle = MPCController(env, oracle=True, horizon=10)
     first_build = time.perf_counter() - start
@@ -123,14 +123,14 @@ def test_a_task_without_control_definition_fails_clearly():
     class BareTask(WaypointTask):
         control_weights = None
 
-    env = gym.make("auv_env/Waypoint-v0")
+    env = gym.make("auv_env/Waypoint-v1")
     env.unwrapped.simulation.task = BareTask()
     with pytest.raises(ValueError, match="defines no control cost"):
         MPCController(env, jit=False)
 
 
 def test_unknown_options_fail_at_construction():
-    env = gym.make("auv_env/Waypoint-v0")
+    env = gym.make("auv_env/Waypoint-v1")
     with pytest.raises(ValueError, match="qp_solver"):
         MPCController(env, qp_solver="bogus")
     with pytest.raises(ValueError, match="unknown weight"):
@@ -158,6 +158,23 @@ def test_rls_converges_to_the_plant_on_an_exciting_trajectory():
         assert getattr(estimate, name) == pytest.approx(getattr(plant, name), rel=0.01), name
 
 
+def test_rls_rows_are_the_identification_regressors_trapezoided():
+    # one regressor for Eq. 3 (auv_env.identification); the RLS only discretises it over a step
+    from agents.mpc import equation_error_rows
+    from auv_env.identification import equation_error_regressors
+
+    hong = coefficients.load("hong2022")
+    prev, now = np.r_[0, 0, 5, 0, 1.2, -0.1, 0.2, 0.05], np.r_[0, 0, 5, 0, 1.0, 0.1, -0.1, -0.02]
+    tau, dt = np.array([30.0, -5.0, 2.0]), 0.2
+    A, y = equation_error_rows(prev, now, tau, dt, hong, sway_disturbance=1.5)
+    acc = (now[4:8] - prev[4:8]) / dt
+    ends = [equation_error_regressors(x[4:8], acc, tau, hong, 1.5) for x in (prev, now)]
+    assert np.allclose(A, 0.5 * (ends[0][0] + ends[1][0]), rtol=1e-14, atol=0)
+    assert np.allclose(y, 0.5 * (ends[0][1] + ends[1][1]), rtol=1e-14, atol=1e-12)
+    # |u|u: the mean of the term over the step (1.22), not the term of the mean speed (1.21)
+    assert A[0, HYDRO_NAMES.index("X_uu")] == pytest.approx(-0.5 * (1.2 ** 2 + 1.0 ** 2))
+
+
 def test_rls_skips_steps_without_excitation():
     rls = RecursiveLeastSquares(coefficients.load("hong2022"))
     rest = np.zeros(8)
@@ -167,7 +184,7 @@ def test_rls_skips_steps_without_excitation():
 
 def test_delay_compensation_predicts_through_pending_actions():
     """With a 3-step action delay, predicting through the pending actions tracks depth and heading better."""
-    env = auv_env.make("auv_env/DepthHeading-v0", delay=3, disturbance=None, max_episode_steps=200)
+    env = auv_env.make("auv_env/DepthHeading-v1", delay=3, disturbance=None, max_episode_steps=200)
     scores = {}
     for compensate in (True, False):
         mpc = MPCController(env, delay_compensation=compensate)
@@ -177,7 +194,7 @@ def test_delay_compensation_predicts_through_pending_actions():
 
 
 def test_adaptive_mpc_runs_and_updates_parameters():
-    env = auv_env.make("auv_env/DepthHeading-v0", perturbation=0.3, disturbance=None, max_episode_steps=150)
+    env = auv_env.make("auv_env/DepthHeading-v1", perturbation=0.3, disturbance=None, max_episode_steps=150)
     mpc = MPCController(env, adaptive=True)
     _run(env, mpc, seed=0)
     assert mpc.stats["failures"] == 0
@@ -189,7 +206,7 @@ def test_without_a_c_compiler_the_virtual_machine_runs_the_same_problem(monkeypa
 
     monkeypatch.setenv("AUV_ENV_CACHE", str(tmp_path))
     monkeypatch.setattr(mpc_module.shutil, "which", lambda name: None)
-    env = gym.make("auv_env/Waypoint-v0")
+    env = gym.make("auv_env/Waypoint-v1")
     mpc = MPCController(env, horizon=5)
     assert not list(tmp_path.glob("*.so"))
     obs, _ = env.reset(seed=0)
