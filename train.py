@@ -4,8 +4,8 @@
     python train.py --algo sac --env auv_env/DepthHeading-v1 --timesteps 100000
     python train.py --algo recurrent_ppo --scenario moderate     # LSTM policy on the level's distribution
     python train.py --hp learning_rate=lin_3e-4 --hp policy_kwargs="{net_arch: [128, 128]}"
-    python train.py --resume runs/ppo_Waypoint-v0_...   # continue (after Ctrl-C / SIGTERM too)
-    python -m agents.evaluate runs/ppo_Waypoint-v0_... --perturbation 0.4
+    python train.py --resume runs/ppo_Waypoint-v1_...   # continue (after Ctrl-C / SIGTERM too)
+    python -m agents.evaluate runs/ppo_Waypoint-v1_... --perturbation 0.4
 
 Every option is checked before anything is written; a mistake prints one line ``error: ...`` and exits with 2.
 Ctrl-C or SIGTERM saves the run (exit status 128 + signal number); ``--resume`` continues it.
