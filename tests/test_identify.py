@@ -111,8 +111,9 @@ def test_log_errors_name_file_line_and_column(tmp_path, edit, match):
 
 @pytest.mark.slow
 def test_undetermined_coefficients_are_named(tmp_path, capsys):
-    # about 20 s (two output-error fits on the virtual machine). No yaw excitation: the vehicle hardly turns, so
-    # the sway and yaw terms are not determined by a noisy log
+    # about 14 s alone (30 s under -n 2 on a shared machine): the poorly excited fit runs to the iteration limit
+    # (2 x 100 Levenberg-Marquardt steps; its cost stalls after ~5, then creeps along the flat valley), so a shorter
+    # log barely helps. No yaw excitation: the vehicle hardly turns, so the sway and yaw terms are not determined
     hong = coefficients.load("hong2022")
     flat = idn.add_navigation_noise(idn.exciting_rollout(hong, duration=60.0, dt=0.2, seed=0, substeps=4,
                                                          yaw_amplitude=0.0), np.random.default_rng(0))
