@@ -80,28 +80,14 @@ class _NumpyOps:
     abs = staticmethod(np.abs)
 
 
-class _CasadiOps:
-    """Elementary operations on CasADi symbols (imported lazily: only the MPC needs them)."""
-
-    def __init__(self) -> None:
-        import casadi
-
-        self.cos = casadi.cos
-        self.sin = casadi.sin
-        self.sqrt = casadi.sqrt
-        self.abs = casadi.fabs
-
-
 _FLOAT = _FloatOps()
 _NUMPY = _NumpyOps()
-_CASADI: _CasadiOps | None = None
 
 
-def _casadi_ops() -> _CasadiOps:
-    global _CASADI
-    if _CASADI is None:
-        _CASADI = _CasadiOps()
-    return _CASADI
+def _casadi_ops() -> Any:
+    from auv_env.ops import casadi_ops  # casadi is imported only by its users
+
+    return casadi_ops()
 
 
 def _is_casadi(value: Any) -> bool:
@@ -376,6 +362,15 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     return out
 
 
+#: Below this many vehicles still sub-stepping, the batch integrator finishes them one by one on floats.
+_SCALAR_TAIL = 16
+
+
+def _item(value: Any, j: int) -> float:
+    """Row ``j`` of a per-vehicle array, or the shared scalar."""
+    return float(value[j]) if isinstance(value, np.ndarray) and value.ndim else float(value)
+
+
 def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
                          disturbance: Any, current: Sequence[Any] | None, counts: np.ndarray) -> tuple[np.ndarray, ...]:
     """:func:`_rk4_rows` in still water or a uniform current, working only on the rows still stepping.
@@ -398,19 +393,21 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     left = counts[idx]
     h = dt / left
     size = len(idx)
-    f, absf = _equations_of_motion, ops.abs
     done_steps = 0
     while size:
-        half, sixth = 0.5 * h, h / 6.0
-        psi, u, v, w, r = st[3:]
-        k1 = f(ops, psi, u, v, w, r, t_in, p_in, d_in, c_in, absf)
-        k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
-               t_in, p_in, d_in, c_in, absf)
-        k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
-               t_in, p_in, d_in, c_in, absf)
-        k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
-               t_in, p_in, d_in, c_in, absf)
-        st = [a + sixth * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(st, k1, k2, k3, k4)]
+        if size <= _SCALAR_TAIL:  # a few stiff vehicles left: Python floats are far cheaper than tiny arrays
+            from auv_env.ops import FLOAT_OPS
+
+            for j, row in enumerate(idx.tolist()):
+                remaining = int(left[j]) - done_steps
+                comps = rk4_components(FLOAT_OPS, [float(c[j]) for c in st], [_item(c, j) for c in t_in],
+                                       ModelParameters(*(_item(c, j) for c in p_in)), float(h[j]) * remaining,
+                                       _item(d_in, j), None if c_in is None else [_item(c, j) for c in c_in],
+                                       abs, remaining)
+                for arr, comp in zip(out, comps):
+                    arr[row] = comp
+            break
+        st = list(rk4_components(ops, st, t_in, p_in, h, d_in, c_in, ops.abs, 1))  # one sub-step, per-row h
         done_steps += 1
         finished = left <= done_steps
         if finished.any():
