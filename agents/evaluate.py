@@ -353,6 +353,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=_int_at_least(0, "--seed"), default=10_000)
     parser.add_argument("--solver", choices=("rti", "gn", "ipopt"), help="MPC solver route")
     parser.add_argument("--horizon", type=_int_at_least(1, "--horizon"), help="MPC horizon")
+    parser.add_argument("--qp-solver", help="QP solver of the MPC's Gauss-Newton routes (hpipm, daqp, ...)")
+    parser.add_argument("--oracle", action="store_true",
+                        help="MPC/PID read the true state and plant coefficients (a marked oracle baseline)")
     parser.add_argument("--csv", help="write per-episode rows here (a new file)")
     parser.add_argument("--plot", help="write a trajectory plot of the first episode here (a new file)")
     return parser
@@ -367,8 +370,8 @@ def _run(argv: list[str] | None) -> int:
         raise UsageError("give --controller mpc|pid|MODEL_ZIP|RUN_DIR or a RUN_DIR")
     if spec not in ("mpc", "pid"):
         check_policy_path(spec)
-        if args.solver or args.horizon:
-            raise UsageError("--solver and --horizon apply to --controller mpc only")
+        if args.solver or args.horizon or args.qp_solver:
+            raise UsageError("--solver, --horizon and --qp-solver apply to --controller mpc only")
     csv_path = check_output_path(args.csv, "--csv") if args.csv else None
     plot_path = check_output_path(args.plot, "--plot") if args.plot else None
     if csv_path is not None and plot_path is not None and csv_path.resolve() == plot_path.resolve():
@@ -385,7 +388,19 @@ def _run(argv: list[str] | None) -> int:
         env_kwargs = set_env_path(env_kwargs, key, value)
     options: dict[str, Any] = {}
     if spec == "mpc":
-        options.update({k: v for k, v in (("solver", args.solver), ("horizon", args.horizon)) if v is not None})
+        options.update({k: v for k, v in (("solver", args.solver), ("horizon", args.horizon),
+                                          ("qp_solver", args.qp_solver)) if v is not None})
+    if args.oracle:
+        if spec not in ("mpc", "pid"):
+            raise UsageError("--oracle applies to the model-based controllers (mpc, pid) only")
+        options["oracle"] = True
+    if spec == "mpc":
+        from agents.mpc import MPCConfig
+
+        try:  # the MPC's own checks, before any episode runs
+            MPCConfig(**options)
+        except ValueError as exc:
+            raise UsageError(f"--controller mpc: {exc}") from None
     result = evaluate(spec, env_id, args.episodes, args.seed, args.perturbation, env_kwargs, options,
                       record=plot_path is not None, max_episode_steps=args.max_episode_steps)
     label = f"{spec} on {env_id}"

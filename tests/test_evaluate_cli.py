@@ -134,3 +134,29 @@ def test_cli_process_exit_status_and_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: ") and "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_mpc_options_and_oracle_on_the_cli(capsys):
+    from agents.evaluate import main
+
+    assert main(["--controller", "mpc", "--env", "auv_env/Waypoint-v1", "--episodes", "1", "--qp-solver", "bogus"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "qp_solver" in err[0]
+    assert main(["--controller", "pid", "--env", "auv_env/Waypoint-v1", "--episodes", "1", "--oracle",
+                 "--max-episode-steps", "5", "--env-kwarg", "navigation=hard"]) == 0
+
+
+def test_los_pid_oracle_reads_the_truth_and_the_fair_one_does_not():
+    import gymnasium as gym
+    import numpy as np
+
+    from agents.los_pid import LOSPIDController
+
+    env = gym.make("auv_env/Waypoint-v1", navigation="hard")
+    env.reset(seed=3)
+    oracle, fair = LOSPIDController(env, oracle=True), LOSPIDController(env)
+    env.step(np.zeros(3, dtype=np.float32))
+    truth = env.unwrapped.state
+    np.testing.assert_array_equal(oracle.views[0].state(), truth)
+    assert oracle.oracle and not fair.oracle
+    assert not np.array_equal(fair.views[0].state(), truth)
