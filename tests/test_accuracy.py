@@ -238,3 +238,22 @@ def test_v0_ids_keep_the_legacy_fixed_step_integrator():
     np.testing.assert_allclose(u.state, dynamics.rk4_step(before, u.tau, u.coefficients, 0.2), rtol=1e-12, atol=1e-12)
     ref = _reference(before, u.tau, u.coefficients, 0.2, 0.0, None)
     assert _velocity_error(current.unwrapped.state, ref) < dynamics.RK4_TOLERANCE < _velocity_error(u.state, ref)
+
+
+@pytest.mark.parametrize("stress", [STRESS, {"scenario": "hard"}], ids=["strongest", "hard-with-waves"])
+def test_large_vector_batch_equals_single_envs(stress):
+    """More vehicles than the float tail (16): the array path that drops finished rows, with and without waves."""
+    n, seed, env_id = 40, 21, "auv_env/DepthHeading-v1"
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **stress)
+    singles = [gym.make(env_id, **stress) for _ in range(n)]
+    venv.reset(seed=seed)
+    for i, env in enumerate(singles):
+        env.reset(seed=seed + i)
+    rng = np.random.default_rng(1)
+    for _ in range(15):
+        actions = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+        _, _, vterm, vtrunc, _ = venv.step(actions)
+        for i, env in enumerate(singles):
+            env.step(actions[i])
+            np.testing.assert_allclose(venv.unwrapped.state[i], env.unwrapped.state, rtol=1e-9, atol=1e-9)
+        assert not (vterm.any() or vtrunc.any())

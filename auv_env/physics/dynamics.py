@@ -344,8 +344,8 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         top = int(counts.max())
         if counts.min() == top:
             return run(top)
-        if flow is None:
-            return _rk4_rows_compacting(ops, state, tau, p, dt, disturbance, current, counts)
+        if flow is None or hasattr(flow, "take"):
+            return _rk4_rows_compacting(ops, state, tau, p, dt, disturbance, current, counts, flow, time)
 
         def derivative(t: Any, s: Sequence[Any]) -> tuple[Any, ...]:
             return _flow_derivative(ops, t, *s, tau, p, disturbance, flow, ops.abs)
@@ -372,11 +372,14 @@ def _item(value: Any, j: int) -> float:
 
 
 def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
-                         disturbance: Any, current: Sequence[Any] | None, counts: np.ndarray) -> tuple[np.ndarray, ...]:
-    """:func:`_rk4_rows` in still water or a uniform current, working only on the rows still stepping.
+                         disturbance: Any, current: Sequence[Any] | None, counts: np.ndarray, flow: Any = None,
+                         time: Any = 0.0) -> tuple[np.ndarray, ...]:
+    """:func:`_rk4_rows`, working only on the rows still stepping.
 
     Sub-step counts are skewed (a few stiff vehicles need several times the median), so rows that have taken their
-    count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's.
+    count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's. A ``flow`` must offer
+    ``take(rows, size)`` (its per-vehicle part for those rows; an int row: that vehicle on floats); the last few
+    stiff vehicles finish on floats.
     """
     n = len(counts)
     out = [np.array(np.broadcast_to(c, (n,)), dtype=float) for c in state]
@@ -390,24 +393,33 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     p_in = ModelParameters(*(take(c, idx, n) for c in p))
     d_in = take(disturbance, idx, n)
     c_in = None if current is None else [take(c, idx, n) for c in current]
+    f_in = None if flow is None else flow.take(idx, n)
+    time_in = take(time, idx, n)
     left = counts[idx]
     h = dt / left
     size = len(idx)
     done_steps = 0
     while size:
-        if size <= _SCALAR_TAIL:  # a few stiff vehicles left: Python floats are far cheaper than tiny arrays
+        if size <= _SCALAR_TAIL:  # a few stiff vehicles left: floats beat tiny arrays
             from auv_env.ops import FLOAT_OPS
 
             for j, row in enumerate(idx.tolist()):
                 remaining = int(left[j]) - done_steps
-                comps = rk4_components(FLOAT_OPS, [float(c[j]) for c in st], [_item(c, j) for c in t_in],
-                                       ModelParameters(*(_item(c, j) for c in p_in)), float(h[j]) * remaining,
-                                       _item(d_in, j), None if c_in is None else [_item(c, j) for c in c_in],
-                                       abs, remaining)
+                args = (FLOAT_OPS, [float(c[j]) for c in st], [_item(c, j) for c in t_in],
+                        ModelParameters(*(_item(c, j) for c in p_in)), float(h[j]) * remaining, _item(d_in, j))
+                if f_in is None:
+                    comps = rk4_components(*args, None if c_in is None else [_item(c, j) for c in c_in], abs,
+                                           remaining)
+                else:
+                    comps = rk4_flow_components(*args, f_in.take(j, size), _item(time_in, j) + done_steps * float(h[j]),
+                                                abs, remaining)
                 for arr, comp in zip(out, comps):
                     arr[row] = comp
             break
-        st = list(rk4_components(ops, st, t_in, p_in, h, d_in, c_in, ops.abs, 1))  # one sub-step, per-row h
+        if flow is None:  # one sub-step, per-row h
+            st = list(rk4_components(ops, st, t_in, p_in, h, d_in, c_in, ops.abs, 1))
+        else:
+            st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, f_in, time_in + done_steps * h, ops.abs, 1))
         done_steps += 1
         finished = left <= done_steps
         if finished.any():
@@ -420,6 +432,8 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
             p_in = ModelParameters(*(take(c, keep, size) for c in p_in))
             d_in = take(d_in, keep, size)
             c_in = None if c_in is None else [take(c, keep, size) for c in c_in]
+            f_in = None if f_in is None else f_in.take(keep, size)
+            time_in = take(time_in, keep, size)
             idx, left, h = idx[keep], left[keep], h[keep]
             size = len(idx)
     return tuple(out)

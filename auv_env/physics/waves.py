@@ -261,6 +261,22 @@ class StepFlow:
             coefficients.append((v0, a0, c2, c3))
         self.coefficients = tuple(coefficients)
 
+    def take(self, rows: Any, size: int) -> StepFlow:
+        """The flow of the vehicles ``rows`` (indices; an int: that vehicle, on floats) of a batch of ``size``.
+
+        For integrators that drop the vehicles that have finished their sub-steps.
+        """
+        out = StepFlow.__new__(StepFlow)
+
+        def pick(value: Any) -> Any:
+            if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == size:
+                return float(value[rows]) if isinstance(rows, int) else value[rows]
+            return value
+
+        out.t0 = pick(self.t0)
+        out.coefficients = tuple(tuple(pick(c) for c in axis) for axis in self.coefficients)
+        return out
+
     def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
              zdot: Any = None) -> tuple[Any, ...]:
         """Interpolated velocity at ``t`` and its time derivative."""
