@@ -388,13 +388,14 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     def take(value: Any, keep: np.ndarray, size: int) -> Any:
         return value[keep] if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == size else value
 
+    def inputs(keep: np.ndarray, size: int, tau: Any, p: Any, d: Any, cur: Any, fl: Any, t: Any) -> tuple[Any, ...]:
+        """The per-vehicle inputs of the rows ``keep`` of a working set of ``size`` rows."""
+        return ([take(c, keep, size) for c in tau], ModelParameters(*(take(c, keep, size) for c in p)),
+                take(d, keep, size), None if cur is None else [take(c, keep, size) for c in cur],
+                None if fl is None else fl.take(keep, size), take(t, keep, size))
+
     st = [take(c, idx, n) for c in out]
-    t_in = [take(c, idx, n) for c in tau]
-    p_in = ModelParameters(*(take(c, idx, n) for c in p))
-    d_in = take(disturbance, idx, n)
-    c_in = None if current is None else [take(c, idx, n) for c in current]
-    f_in = None if flow is None else flow.take(idx, n)
-    time_in = take(time, idx, n)
+    t_in, p_in, d_in, c_in, f_in, time_in = inputs(idx, n, tau, p, disturbance, current, flow, time)
     left = counts[idx]
     h = dt / left
     size = len(idx)
@@ -428,12 +429,7 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
                 arr[rows] = comp[finished]
             keep = np.flatnonzero(~finished)
             st = [c[keep] for c in st]
-            t_in = [take(c, keep, size) for c in t_in]
-            p_in = ModelParameters(*(take(c, keep, size) for c in p_in))
-            d_in = take(d_in, keep, size)
-            c_in = None if c_in is None else [take(c, keep, size) for c in c_in]
-            f_in = None if f_in is None else f_in.take(keep, size)
-            time_in = take(time_in, keep, size)
+            t_in, p_in, d_in, c_in, f_in, time_in = inputs(keep, size, t_in, p_in, d_in, c_in, f_in, time_in)
             idx, left, h = idx[keep], left[keep], h[keep]
             size = len(idx)
     return tuple(out)
