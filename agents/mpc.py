@@ -27,11 +27,12 @@ holds the stage once, not the horizon's Jacobian. Without a compiler CasADi's vi
 Solver routes (``solver=``):
 
 * ``"rti"`` (default): real-time iterations of Gauss-Newton SQP on the multiple-shooting problem, warm-started from
-  the shifted previous trajectory (``rti_iterations`` QPs per control step; a full ``gn`` solve at an episode's first
-  step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves the OCP-structured
-  QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point; a dense solver
-  (``"daqp"``, ``"qpoases"``, ...) gets the QP condensed into the N x 3 controls, and the states follow from the
-  exact rollout (single shooting);
+  the shifted previous trajectory (``rti_iterations`` QPs per control step; a step that raises the l1 merit is
+  halved, down to :data:`RTI_MIN_STEP`: undamped full steps can oscillate between two plans; a full ``gn`` solve at
+  an episode's first step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves
+  the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point; a dense
+  solver (``"daqp"``, ``"qpoases"``, ...) gets the QP condensed into the N x 3 controls, and the states follow from
+  the exact rollout (single shooting);
 * ``"gn"``: the same iterated to convergence;
 * ``"ipopt"``: the multiple-shooting NLP (exact Hessian) with IPOPT, warm-started from the shifted primal and dual
   solution - the reference.
@@ -81,6 +82,8 @@ QP_SOLVERS = ("hpipm", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
 GENERIC_WEIGHTS = {"effort": 0.5, "rate": 2.0, "terminal": 5.0}
 #: Weight of the shooting gaps (l1) in the merit function of the Gauss-Newton line search.
 MERIT_PENALTY = 1e3
+#: Smallest step of the real-time iteration's merit check (a full step that raises the merit is halved down to it).
+RTI_MIN_STEP = 0.25
 N_THETA = len(ModelParameters._fields)
 #: The 12 hydrodynamic coefficients the adaptive MPC estimates (mass, I_z, W and B are known).
 HYDRO_NAMES = HYDRODYNAMIC_NAMES
@@ -275,12 +278,21 @@ class NMPC:
         self.F = self.F_sx  # one numeric prediction step: F(x_aug, u, p_stage) (compiled with the QP data)
         self.rollout = self.F_sx.mapaccum("auv_mpc_rollout", self.N)
 
+    def _merit_function(self) -> ca.Function:
+        """The l1 merit ``(x0, X, U, P) -> cost + MERIT_PENALTY |gaps|_1`` alone (no Jacobians): the RTI's check."""
+        N, nx, nu = self.N, self.nx, self.nu
+        x0, X, U, P = ca.MX.sym("x0", nx), ca.MX.sym("X", nx, N), ca.MX.sym("U", nu, N), ca.MX.sym("P", self.np, N + 1)
+        Xs = ca.horzcat(x0, X[:, : N - 1]) if N > 1 else x0
+        gaps = self.F_sx.map(N)(Xs, U, P[:, :N]) - X
+        cost = ca.sumsqr(self.R_sx.map(N)(Xs, U, P[:, :N])) + ca.sumsqr(self.RT_sx(X[:, N - 1], P[:, N]))
+        return ca.Function("auv_mpc_merit", [x0, X, U, P], [cost + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))])
+
     def _compile(self, qp_data: ca.Function) -> None:
-        """The QP-data function (the stage code inside, mapped), one step and the rollout, compiled together."""
-        functions = [qp_data, self.F_sx, self.rollout]
+        """The QP-data function (stage code inside, mapped), the merit, one step and the rollout, compiled together."""
+        functions = [qp_data, self._merit_function(), self.F_sx, self.rollout]
         if self.config.jit:
             functions = compiled(functions)
-        self.qp_data, self.F, self.rollout = functions
+        self.qp_data, self.merit, self.F, self.rollout = functions
 
     def stage_cost(self, x_aug: np.ndarray, u: np.ndarray, p_stage: np.ndarray) -> float:
         """The stage cost ``l(x, u, p)`` (sum of squared residuals), for closed-loop cost accounting."""
@@ -440,13 +452,23 @@ class NMPC:
                 ok = False  # an infeasible or failed QP returns no usable step
                 break
             converged = np.max(np.abs(dU)) < 1e-4
-            if not cold:  # real-time iteration: full steps, no evaluation of the last iterate
-                X, U = X + dX, np.clip(U + dU, -1.0, 1.0)
-                if converged or it + 1 == iterations:
-                    break
-                data = self.qp_data(x0, X, U, P)
-                continue
             merit, alpha = float(data[-1]), 1.0
+            if not cold:  # real-time iteration: a step that raises the merit is halved (at most twice)
+                last = converged or it + 1 == iterations
+                while True:
+                    X_new, U_new = X + alpha * dX, np.clip(U + alpha * dU, -1.0, 1.0)
+                    if last:  # the last iterate needs only its merit, not a new QP
+                        data_new, merit_new = None, float(self.merit(x0, X_new, U_new, P))
+                    else:
+                        data_new = self.qp_data(x0, X_new, U_new, P)
+                        merit_new = float(data_new[-1])
+                    if merit_new <= merit or alpha <= RTI_MIN_STEP:
+                        break
+                    alpha *= 0.5
+                X, U, data = X_new, U_new, data_new
+                if last:
+                    break
+                continue
             while True:
                 X_new, U_new = X + alpha * dX, np.clip(U + alpha * dU, -1.0, 1.0)
                 data_new = self.qp_data(x0, X_new, U_new, P)

@@ -214,3 +214,27 @@ def test_without_a_c_compiler_the_virtual_machine_runs_the_same_problem(monkeypa
         action, _ = mpc.predict(obs, episode_start=np.array([k == 0]))
         obs, *_ = env.step(action)
     assert mpc.stats["failures"] == 0 and mpc.stats["solves"] == 3
+
+
+def _closed_loop_cost(env, mpc, seed, steps):
+    """The task's stage cost (the MPC's own residuals, nominal model) summed over a closed loop on the truth."""
+    obs, _ = env.reset(seed=seed)
+    nmpc, view, total = mpc.nmpc, mpc.views[0], 0.0
+    for k in range(steps):
+        truth = np.asarray(env.unwrapped.state, dtype=float)
+        x_aug = mpc.augmented_state(0, view, truth)
+        p = nmpc.parameters(mpc.stage_references(0, view, truth), mpc.theta, np.zeros(2))
+        action, _ = mpc.predict(obs, episode_start=np.array([k == 0]))
+        total += nmpc.stage_cost(x_aug, mpc._memory[0]["u_prev"], p[:, 0])
+        obs, *_ = env.step(action)
+    return total
+
+
+def test_rti_closed_loop_cost_matches_ipopt_on_path_following():
+    """PathFollowing, N = 40, 40 steps: two real-time iterations with full steps oscillated (the second step raised
+    the l1 merit; closed-loop cost +6.7 % vs IPOPT here); with the merit check (a step that raises the merit is
+    halved) the RTI's closed-loop cost is within 3 % of IPOPT's (measured: within 0.1 %)."""
+    env = auv_env.make("auv_env/PathFollowing-v1", max_episode_steps=300)
+    costs = {solver: _closed_loop_cost(env, MPCController(env, horizon=40, solver=solver), 1000, 40)
+             for solver in ("ipopt", "rti")}
+    assert costs["rti"] < 1.03 * costs["ipopt"], costs
