@@ -138,34 +138,37 @@ def model_parameters(coeffs: Any) -> ModelParameters:
 
 def _equations_of_motion(ops: Any, psi: Any, u: Any, v: Any, w: Any, r: Any, t: Sequence[Any],
                          p: ModelParameters, d: Any, current: Sequence[Any] | None,
-                         absf: Callable[[Any], Any]) -> tuple[Any, ...]:
-    """Eq. 3: the single place the physics is written. Positions do not enter the dynamics."""
+                         absf: Callable[[Any], Any], acceleration: Sequence[Any] | None = None,
+                         trig: tuple[Any, Any] | None = None) -> tuple[Any, ...]:
+    """Eq. 3: the single place the physics is written. Positions do not enter the dynamics.
+
+    ``acceleration``: the water's acceleration ``a`` (NED) of a flow that varies in time and space, which adds
+    ``R^T a`` to the body accelerations (see :func:`_flow_derivative`); ``trig``: ``(cos psi, sin psi)`` if the
+    caller has them already.
+    """
     m11, m22, m33, m44, net_weight, X_u, X_uu, Y_v, Y_vv, Z_w, Z_ww, N_r, N_rr = p
     tau_x, tau_z, tau_n = t
-    cpsi = ops.cos(psi)
-    spsi = ops.sin(psi)
+    cpsi, spsi = (ops.cos(psi), ops.sin(psi)) if trig is None else trig
     if current is None:
         u_r, v_r, w_r = u, v, w
-        u_c = v_c = 0.0
     else:
         v_n, v_e, v_d = current
         u_c = v_n * cpsi + v_e * spsi
         v_c = v_e * cpsi - v_n * spsi
         u_r, v_r, w_r = u - u_c, v - v_c, w - v_d
-    du_r = (m22 * v_r * r + X_u * u_r + X_uu * absf(u_r) * u_r + tau_x) / m11
-    dv_r = (d - m11 * u_r * r + Y_v * v_r + Y_vv * absf(v_r) * v_r) / m22
-    dw_r = (net_weight + Z_w * w_r + Z_ww * absf(w_r) * w_r + tau_z) / m33
+    du = (m22 * v_r * r + X_u * u_r + X_uu * absf(u_r) * u_r + tau_x) / m11
+    dv = (d - m11 * u_r * r + Y_v * v_r + Y_vv * absf(v_r) * v_r) / m22
+    dw = (net_weight + Z_w * w_r + Z_ww * absf(w_r) * w_r + tau_z) / m33
     dr = ((m11 - m22) * u_r * v_r + N_r * r + N_rr * absf(r) * r + tau_n) / m44
-    return (
-        u * cpsi - v * spsi,
-        u * spsi + v * cpsi,
-        w,
-        r,
-        du_r + r * v_c,
-        dv_r - r * u_c,
-        dw_r,
-        dr,
-    )
+    if current is not None:  # the body-frame current turns with the vehicle: nu' = nu_r' + (r v_c, -r u_c, 0)
+        du = du + r * v_c
+        dv = dv - r * u_c
+    if acceleration is not None:
+        a_n, a_e, a_d = acceleration
+        du = du + a_n * cpsi + a_e * spsi
+        dv = dv + a_e * cpsi - a_n * spsi
+        dw = dw + a_d
+    return (u * cpsi - v * spsi, u * spsi + v * cpsi, w, r, du, dv, dw, dr)
 
 
 def derivative_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, d: Any,
@@ -175,25 +178,38 @@ def derivative_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: Model
 
 
 def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
-                   current: Sequence[Any] | None, absf: Callable[[Any], Any], substeps: int = 1) -> tuple[Any, ...]:
+                   current: Any, absf: Callable[[Any], Any], substeps: int = 1, time: Any = 0.0) -> tuple[Any, ...]:
     """Fixed-step RK4 on component sequences, ``substeps`` steps of ``dt / substeps``.
 
     Generic over the backend (only arithmetic on components). Inputs are held constant over the step.
     Stage values of x, y, z are never formed: the dynamics do not depend on them.
+
+    ``current``: None, a uniform steady current ``(V_N, V_E, V_D)``, or a flow uniform in space that varies in time
+    (an object with ``at(ops, t) -> ((v_n, v_e, v_d), (a_n, a_e, a_d))``, e.g. :class:`auv_env.physics.waves.StepFlow`;
+    ``time`` is then the time at the start of the step): it is evaluated at the three distinct stage times of each
+    sub-step and its acceleration enters as in :func:`_flow_derivative`.
     """
     f = _equations_of_motion
     h = dt / substeps
     half = 0.5 * h
     sixth = h / 6.0
     x, y, z, psi, u, v, w, r = s
-    for _ in range(substeps):
-        k1 = f(ops, psi, u, v, w, r, t, p, d, current, absf)
+    at = getattr(current, "at", None)
+    c1 = c2 = c4 = current
+    a1 = a2 = a4 = None
+    for i in range(substeps):
+        if at is not None:  # k2 and k3 share their time, hence the flow
+            t0 = time + i * h
+            c1, a1 = at(ops, t0)
+            c2, a2 = at(ops, t0 + half)
+            c4, a4 = at(ops, t0 + h)
+        k1 = f(ops, psi, u, v, w, r, t, p, d, c1, absf, a1)
         k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
-               t, p, d, current, absf)
+               t, p, d, c2, absf, a2)
         k3 = f(ops, psi + half * k2[3], u + half * k2[4], v + half * k2[5], w + half * k2[6], r + half * k2[7],
-               t, p, d, current, absf)
+               t, p, d, c2, absf, a2)
         k4 = f(ops, psi + h * k3[3], u + h * k3[4], v + h * k3[5], w + h * k3[6], r + h * k3[7],
-               t, p, d, current, absf)
+               t, p, d, c4, absf, a4)
         x = x + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
         y = y + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
         z = z + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2])
@@ -218,8 +234,7 @@ def _flow_derivative(ops: Any, time: Any, x: Any, y: Any, z: Any, psi: Any, u: A
     cpsi, spsi = ops.cos(psi), ops.sin(psi)
     xdot, ydot = u * cpsi - v * spsi, u * spsi + v * cpsi
     v_n, v_e, v_d, a_n, a_e, a_d = flow.flow(ops, time, x, y, z, xdot, ydot, w)
-    out = _equations_of_motion(ops, psi, u, v, w, r, t, p, d, (v_n, v_e, v_d), absf)
-    return (*out[:4], out[4] + a_n * cpsi + a_e * spsi, out[5] + a_e * cpsi - a_n * spsi, out[6] + a_d, out[7])
+    return _equations_of_motion(ops, psi, u, v, w, r, t, p, d, (v_n, v_e, v_d), absf, (a_n, a_e, a_d), (cpsi, spsi))
 
 
 def rk4_flow_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
@@ -229,8 +244,11 @@ def rk4_flow_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelPa
     ``flow.flow(ops, t, x, y, z, xdot, ydot, zdot) -> (v_n, v_e, v_d, a_n, a_e, a_d)`` gives the water velocity and
     its acceleration along the vehicle's path (NED, m/s and m/s^2) at time ``t`` and position ``(x, y, z)`` for a
     vehicle moving at ``(xdot, ydot, zdot)``; ``time`` is the time at the start of the step. Stage positions and
-    times are formed here, since the flow depends on them.
+    times are formed here, since the flow depends on them. A flow uniform in space (one with ``at``) goes to
+    :func:`rk4_components`, which needs neither.
     """
+    if hasattr(flow, "at"):
+        return rk4_components(ops, s, t, p, dt, d, flow, absf, substeps, time)
     f = _flow_derivative
     h = dt / substeps
     half = 0.5 * h
@@ -344,7 +362,7 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         top = int(counts.max())
         if counts.min() == top:
             return run(top)
-        if flow is None or hasattr(flow, "take"):
+        if flow is None or hasattr(flow, "values"):
             return _rk4_rows_compacting(ops, state, tau, p, dt, disturbance, current, counts, flow, time)
 
         def derivative(t: Any, s: Sequence[Any]) -> tuple[Any, ...]:
@@ -366,11 +384,6 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
 _SCALAR_TAIL = 16
 
 
-def _item(value: Any, j: int) -> float:
-    """Row ``j`` of a per-vehicle array, or the shared scalar."""
-    return float(value[j]) if isinstance(value, np.ndarray) and value.ndim else float(value)
-
-
 def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
                          disturbance: Any, current: Sequence[Any] | None, counts: np.ndarray, flow: Any = None,
                          time: Any = 0.0) -> tuple[np.ndarray, ...]:
@@ -378,24 +391,33 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
 
     Sub-step counts are skewed (a few stiff vehicles need several times the median), so rows that have taken their
     count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's. A ``flow`` must offer
-    ``take(rows, size)`` (its per-vehicle part for those rows; an int row: that vehicle on floats); the last few
-    stiff vehicles finish on floats.
+    ``values`` (its per-vehicle numbers) and ``with_values(values)`` (the same flow for other numbers: a subset of
+    the rows, or one vehicle's floats); the last few stiff vehicles finish on floats.
     """
     n = len(counts)
     out = [np.array(np.broadcast_to(c, (n,)), dtype=float) for c in state]
     idx = np.flatnonzero(counts > 0)
+    # Every per-vehicle input in one table of rows, so that dropping the finished vehicles is one fancy index.
+    water = (None if current is None else tuple(current)) if flow is None else tuple(flow.values)
+    leaves = [*tau, *p, disturbance, time, *(water or ())]
+    per_row = [isinstance(v, np.ndarray) and v.ndim == 1 and v.shape[0] == n for v in leaves]
+    table = np.array([v for v, r in zip(leaves, per_row) if r], dtype=float).reshape(-1, n)[:, idx]
 
-    def take(value: Any, keep: np.ndarray, size: int) -> Any:
-        return value[keep] if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == size else value
+    shared = [float(v) if not r else None for v, r in zip(leaves, per_row)]  # the float tail's values
 
-    def inputs(keep: np.ndarray, size: int, tau: Any, p: Any, d: Any, cur: Any, fl: Any, t: Any) -> tuple[Any, ...]:
-        """The per-vehicle inputs of the rows ``keep`` of a working set of ``size`` rows."""
-        return ([take(c, keep, size) for c in tau], ModelParameters(*(take(c, keep, size) for c in p)),
-                take(d, keep, size), None if cur is None else [take(c, keep, size) for c in cur],
-                None if fl is None else fl.take(keep, size), take(t, keep, size))
+    def unpack(rows: Any, floats: bool = False) -> tuple[Any, ...]:
+        """(tau, parameters, disturbance, time, current or flow) from the table's rows (arrays, or one row's floats)."""
+        it = iter(rows)
+        vals = [next(it) if r else v for v, r in zip(shared if floats else leaves, per_row)]
+        w = vals[18:]
+        if water is None:
+            w = None
+        elif flow is not None:
+            w = flow.with_values(w)
+        return vals[0:3], ModelParameters(*vals[3:16]), vals[16], vals[17], w
 
-    st = [take(c, idx, n) for c in out]
-    t_in, p_in, d_in, c_in, f_in, time_in = inputs(idx, n, tau, p, disturbance, current, flow, time)
+    st = [c[idx] for c in out]
+    t_in, p_in, d_in, time_in, w_in = unpack(table)
     left = counts[idx]
     h = dt / left
     size = len(idx)
@@ -404,23 +426,22 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         if size <= _SCALAR_TAIL:  # a few stiff vehicles left: floats beat tiny arrays
             from auv_env.ops import FLOAT_OPS
 
-            for j, row in enumerate(idx.tolist()):
+            rows_state = np.array(st).T.tolist()
+            for j, (row, values, s_j) in enumerate(zip(idx.tolist(), table.T.tolist(), rows_state)):
                 remaining = int(left[j]) - done_steps
-                args = (FLOAT_OPS, [float(c[j]) for c in st], [_item(c, j) for c in t_in],
-                        ModelParameters(*(_item(c, j) for c in p_in)), float(h[j]) * remaining, _item(d_in, j))
-                if f_in is None:
-                    comps = rk4_components(*args, None if c_in is None else [_item(c, j) for c in c_in], abs,
-                                           remaining)
-                else:
-                    comps = rk4_flow_components(*args, f_in.take(j, size), _item(time_in, j) + done_steps * float(h[j]),
-                                                abs, remaining)
+                h_j = float(h[j])
+                t_j, p_j, d_j, time_j, w_j = unpack(values, True)
+                comps = rk4_components(FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j, abs, remaining,
+                                       time_j + done_steps * h_j) if flow is None or hasattr(flow, "at") else \
+                    rk4_flow_components(FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j,
+                                        time_j + done_steps * h_j, abs, remaining)
                 for arr, comp in zip(out, comps):
                     arr[row] = comp
             break
         if flow is None:  # one sub-step, per-row h
-            st = list(rk4_components(ops, st, t_in, p_in, h, d_in, c_in, ops.abs, 1))
+            st = list(rk4_components(ops, st, t_in, p_in, h, d_in, w_in, ops.abs, 1))
         else:
-            st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, f_in, time_in + done_steps * h, ops.abs, 1))
+            st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, w_in, time_in + done_steps * h, ops.abs, 1))
         done_steps += 1
         finished = left <= done_steps
         if finished.any():
@@ -429,7 +450,8 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
                 arr[rows] = comp[finished]
             keep = np.flatnonzero(~finished)
             st = [c[keep] for c in st]
-            t_in, p_in, d_in, c_in, f_in, time_in = inputs(keep, size, t_in, p_in, d_in, c_in, f_in, time_in)
+            table = table[:, keep]
+            t_in, p_in, d_in, time_in, w_in = unpack(table)
             idx, left, h = idx[keep], left[keep], h[keep]
             size = len(idx)
     return tuple(out)

@@ -199,6 +199,15 @@ class WaveFlow:
     components: int
     water_depth: float | None
 
+    @property
+    def values(self) -> tuple[Any, ...]:
+        """Its per-vehicle numbers (floats or arrays), for integrators that drop the vehicles that have finished."""
+        return self.state
+
+    def with_values(self, values: Sequence[Any]) -> WaveFlow:
+        """The same sea state with other :attr:`values` (a subset of the vehicles, or one vehicle's floats)."""
+        return WaveFlow(tuple(values), self.components, self.water_depth)
+
     def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
              zdot: Any = None) -> tuple[Any, ...]:
         """NED water velocity (m/s) at time ``t`` and position (x, y, z), and its rate of change (m/s^2).
@@ -215,6 +224,10 @@ class WaveFlow:
         h = self.water_depth
         if h is not None:
             depth = ops.minimum(depth, h)
+        if getattr(ops, "batched", False):
+            vh, vd, ah, ad = self._sums_batched(t, along, along_rate if moving else None, depth,
+                                                zdot if moving else None)
+            return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
         vh = vd = ah = ad = 0.0
         for i in range(self.components):
             a, w, k, p = st[1 + 4 * i: 5 + 4 * i]
@@ -239,13 +252,42 @@ class WaveFlow:
                 ad = ad + aw * w * s_z * c
         return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
 
+    def _sums_batched(self, t: Any, along: Any, along_rate: Any, depth: Any, zdot: Any) -> tuple[Any, ...]:
+        """The component sums of :meth:`flow` on arrays: every component at once, as (components, vehicles) arrays.
+
+        The same operations per element as the loop over components, and sums accumulated in the same order
+        (``np.add.accumulate``), so the result equals the loop's bit for bit.
+        """
+        st = self.state
+        a, w, k, p = (np.array(st[1 + j::4], dtype=float).reshape(self.components, -1) for j in range(4))
+        theta = k * along - w * t + p
+        decay = np.exp(-k * depth)
+        h = self.water_depth
+        if h is None:
+            c_z = s_z = decay
+        else:
+            image = np.exp(-k * (2.0 * h - depth))
+            norm = 1.0 - np.exp(-2.0 * k * h)
+            c_z, s_z = (decay + image) / norm, (decay - image) / norm
+        c, s = np.cos(theta), np.sin(theta)
+        aw = a * w
+        terms = [aw * c_z * c, -(aw * s_z * s)]
+        if along_rate is not None:
+            theta_rate = k * along_rate - w
+            terms += [aw * (-k * zdot * s_z * c - c_z * s * theta_rate),
+                      -(aw * (-k * zdot * c_z * s + s_z * c * theta_rate))]
+        else:
+            terms += [aw * w * c_z * s, aw * w * s_z * c]
+        return tuple(np.add.accumulate(term, axis=0)[-1] for term in terms)
+
 
 class StepFlow:
     """A flow over one control step ``[t0, t0 + dt]``: the cubic Hermite interpolant in time of its ends.
 
     ``start``/``end`` are ``(v_n, v_e, v_d, a_n, a_e, a_d)`` of a flow at the step's start and end (velocity and
-    rate of change along the vehicle's path); the interpolant is uniform in space. Its power-basis coefficients
-    are formed once, so each RK4 stage costs a few multiply-adds.
+    rate of change along the vehicle's path); the interpolant is uniform in space, so integrators evaluate it by
+    time alone (:meth:`at`). Its power-basis coefficients are formed once, so each RK4 stage costs a few
+    multiply-adds.
     """
 
     __slots__ = ("coefficients", "t0")
@@ -258,33 +300,34 @@ class StepFlow:
             jump = (v1 - v0) / dt
             c2 = (3.0 * jump - 2.0 * a0 - a1) / dt
             c3 = (a0 + a1 - 2.0 * jump) / (dt * dt)
-            coefficients.append((v0, a0, c2, c3))
+            coefficients.append((v0, a0, c2, c3, 2.0 * c2))  # 2 c2 is exact: the rate's coefficient
         self.coefficients = tuple(coefficients)
 
-    def take(self, rows: Any, size: int) -> StepFlow:
-        """The flow of the vehicles ``rows`` (indices; an int: that vehicle, on floats) of a batch of ``size``.
+    @property
+    def values(self) -> tuple[Any, ...]:
+        """Its per-vehicle numbers (floats or arrays), for integrators that drop the vehicles that have finished."""
+        return (self.t0, *(c for axis in self.coefficients for c in axis))
 
-        For integrators that drop the vehicles that have finished their sub-steps.
-        """
+    def with_values(self, values: Sequence[Any]) -> StepFlow:
+        """The same kind of flow with other :attr:`values` (a subset of the vehicles, or one vehicle's floats)."""
         out = StepFlow.__new__(StepFlow)
-
-        def pick(value: Any) -> Any:
-            if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == size:
-                return float(value[rows]) if isinstance(rows, int) else value[rows]
-            return value
-
-        out.t0 = pick(self.t0)
-        out.coefficients = tuple(tuple(pick(c) for c in axis) for axis in self.coefficients)
+        out.t0 = values[0]
+        out.coefficients = (tuple(values[1:6]), tuple(values[6:11]), tuple(values[11:16]))
         return out
 
-    def flow(self, ops: Any, t: Any, x: Any, y: Any, z: Any, xdot: Any = None, ydot: Any = None,
-             zdot: Any = None) -> tuple[Any, ...]:
-        """Interpolated velocity at ``t`` and its time derivative."""
+    def at(self, ops: Any, t: Any) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
+        """Interpolated velocity ``(v_n, v_e, v_d)`` at ``t`` and its time derivative (the flow is uniform in space)."""
         s = t - self.t0
-        velocity, rate = [], []
-        for c0, c1, c2, c3 in self.coefficients:
-            velocity.append(c0 + s * (c1 + s * (c2 + s * c3)))
-            rate.append(c1 + s * (2.0 * c2 + 3.0 * s * c3))
+        (n0, n1, n2, n3, n2x2), (e0, e1, e2, e3, e2x2), (d0, d1, d2, d3, d2x2) = self.coefficients
+        s3 = 3.0 * s
+        velocity = (n0 + s * (n1 + s * (n2 + s * n3)), e0 + s * (e1 + s * (e2 + s * e3)),
+                    d0 + s * (d1 + s * (d2 + s * d3)))
+        return velocity, (n1 + s * (n2x2 + s3 * n3), e1 + s * (e2x2 + s3 * e3), d1 + s * (d2x2 + s3 * d3))
+
+    def flow(self, ops: Any, t: Any, x: Any = None, y: Any = None, z: Any = None, xdot: Any = None, ydot: Any = None,
+             zdot: Any = None) -> tuple[Any, ...]:
+        """Interpolated velocity at ``t`` and its time derivative (positions and velocities do not matter)."""
+        velocity, rate = self.at(ops, t)
         return (*velocity, *rate)
 
 
