@@ -22,11 +22,21 @@ ENV_IDS = {
     "auv_env/Waypoint-v1": ("WaypointEnv", "WaypointVectorEnv", 300),
     "auv_env/PathFollowing-v1": ("PathFollowingEnv", "PathFollowingVectorEnv", 500),
     "auv_env/DepthHeading-v1": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
-    "auv_env/StationKeeping-v1": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
+    "auv_env/StationKeeping-v2": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
 }
-#: Superseded ids, still registered so that their published results reproduce (see each env's Version History):
-#: v0 is v1 with the legacy fixed-step integrator.
-LEGACY_IDS = {_id.replace("-v1", "-v0"): (*spec, {"integrator": "fixed"}) for _id, spec in ENV_IDS.items()}
+#: StationKeeping's v1 reward (v2 added the approach score and gated the heading score by the position score).
+STATION_KEEPING_V1_REWARD = {"approach_weight": 0.0, "heading_gated": False}
+_FIXED_STEP = {"integrator": "fixed"}
+#: Superseded ids -> (..., env keywords that reproduce them), still registered so that their published results
+#: reproduce (see each env's Version History): v0 is v1 with the legacy fixed-step integrator; StationKeeping-v1
+#: is v2 with the v1 reward.
+LEGACY_IDS = {
+    "auv_env/Waypoint-v0": (*ENV_IDS["auv_env/Waypoint-v1"], _FIXED_STEP),
+    "auv_env/PathFollowing-v0": (*ENV_IDS["auv_env/PathFollowing-v1"], _FIXED_STEP),
+    "auv_env/DepthHeading-v0": (*ENV_IDS["auv_env/DepthHeading-v1"], _FIXED_STEP),
+    "auv_env/StationKeeping-v1": (*ENV_IDS["auv_env/StationKeeping-v2"], STATION_KEEPING_V1_REWARD),
+    "auv_env/StationKeeping-v0": (*ENV_IDS["auv_env/StationKeeping-v2"], {**_FIXED_STEP, **STATION_KEEPING_V1_REWARD}),
+}
 
 for _id, (_single, _vector, _steps, *_kwargs) in (*ENV_IDS.items(), *LEGACY_IDS.items()):
     if _id not in registry:
@@ -35,7 +45,7 @@ for _id, (_single, _vector, _steps, *_kwargs) in (*ENV_IDS.items(), *LEGACY_IDS.
             entry_point=f"auv_env.env:{_single}",
             vector_entry_point=f"auv_env.vector:{_vector}",
             max_episode_steps=_steps,
-            kwargs=_kwargs[0] if _kwargs else {},
+            kwargs=dict(_kwargs[0]) if _kwargs else {},
         )
 
 

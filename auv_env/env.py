@@ -87,7 +87,7 @@ _VERSION_HISTORY = """
       stressor keywords (``waves``, ``mismatch``, ``loads``, ``thruster_faults``, ``navigation``, ``delay``, current
       step changes, task tightness options), all off by default. Rewards, observations and tasks are unchanged.
     * v0: initial release; still registered with ``integrator="fixed"`` (one RK4 step per period unless
-      ``substeps`` says more) so that results published with it reproduce. Use v1 for new work.
+      ``substeps`` says more) so that results published with it reproduce. Use the newest version for new work.
 """
 
 
@@ -400,7 +400,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
 
 
 def _compose_doc(cls: type[AUVEnv], description: str, rewards: str, starting: str, episode_end: str,
-                 arguments: str) -> None:
+                 arguments: str, version_history: str = "") -> None:
     specs = observation_spec(ThrusterLayout.default(), cls.task_class(), observe_disturbance=False)
     cls.__doc__ = f"""{description.strip()}
 
@@ -438,7 +438,7 @@ def _compose_doc(cls: type[AUVEnv], description: str, rewards: str, starting: st
     Task keyword arguments: {arguments.strip()}
 
     ## Version History
-{_VERSION_HISTORY.rstrip()}
+{(version_history.rstrip() + _VERSION_HISTORY).strip(chr(10)).rstrip()}
 """
 
 
@@ -532,13 +532,23 @@ _compose_doc(
     (default mean 0.15 m/s, random direction). The vehicle cannot push sideways: against a cross current it
     has to turn into the flow, trading heading error for position error.
     """,
-    rewards="""Per step: ``exp(-(d/1)^2) + 0.25 exp(-(e_psi/0.3)^2)`` with d the 3-D distance (m) to the
-    target and e_psi the heading error (rad).""",
+    rewards="""Per step (v2): ``P (1 + 0.25 H) + 0.5 exp(-d/5)`` with ``P = exp(-(d/1)^2)`` the on-station
+    score, ``H = exp(-(e_psi/0.3)^2)`` the heading score, d the 3-D distance (m) to the target and e_psi the
+    heading error (rad): the heading counts once on station, and the approach score guides from afar (v1:
+    ``P + 0.25 H``).""",
     starting="""At rest within 3 m of the target (horizontally), depth within +/-1 m, heading within +/-0.5 rad
     of the target heading. Target depth U(5, 20) m, target heading U(-pi, pi).""",
     episode_end="""Terminated when the distance exceeds ``lost_distance`` (25 m). Success at the end means no
     failure and an RMS distance below 2 m.""",
     arguments="``depth_range``, ``start_offset``, ``start_depth_offset``, ``start_heading_error``, "
-              "``position_tolerance``, ``heading_tolerance``, ``heading_weight``, ``lost_distance``, "
-              "``success_rms_distance``.",
+              "``position_tolerance``, ``heading_tolerance``, ``heading_weight``, ``approach_weight``, "
+              "``approach_scale``, ``heading_gated``, ``lost_distance``, ``success_rms_distance``, "
+              "``success_radius``, ``hold_time``.",
+    version_history="""
+    * v2: the reward (v1 trained PPO to 10 % success: holding the heading and drifting with the current was a
+      local optimum): the heading score is gated by the on-station score and a dense approach score
+      ``0.5 exp(-d/5)`` is added. Dynamics, observations, success criteria and the scenario levels are unchanged,
+      so model-based controllers score the same on v1 and v2. v1 stays registered (``approach_weight=0,
+      heading_gated=False``); the other tasks are at v1.
+""",
 )

@@ -30,7 +30,7 @@ def offset_free(episodes: int) -> None:
     print("| --- | --- | --- | --- | --- |")
     for name, kwargs in cases.items():
         for flag in (False, True):
-            r = evaluate("mpc", "auv_env/StationKeeping-v1", episodes, 10_000, None, kwargs, {"offset_free": flag})
+            r = evaluate("mpc", "auv_env/StationKeeping-v2", episodes, 10_000, None, kwargs, {"offset_free": flag})
             rows = r["rows"]
             distance = np.mean([x["rms_distance"] for x in rows])
             heading = np.mean([x["rms_heading"] for x in rows])

@@ -12,7 +12,7 @@ envs:
   - auv_env/Waypoint-v1
   - auv_env/PathFollowing-v1
   - auv_env/DepthHeading-v1
-  - auv_env/StationKeeping-v1
+  - auv_env/StationKeeping-v2
 scenarios:
   - nominal
   - moderate

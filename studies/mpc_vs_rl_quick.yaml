@@ -16,7 +16,7 @@ controllers:
   - {name: los-pid, type: pid}
 envs:
   - auv_env/PathFollowing-v1
-  - auv_env/StationKeeping-v1
+  - auv_env/StationKeeping-v2
 scenarios:
   - nominal
   - moderate

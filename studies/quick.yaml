@@ -11,7 +11,7 @@ controllers:
   - {name: nmpc, type: mpc, options: {horizon: 10}}
 envs:
   - auv_env/Waypoint-v1
-  - auv_env/StationKeeping-v1
+  - auv_env/StationKeeping-v2
 scenarios:
   - nominal
   - {name: mismatch-40, kwargs: {perturbation: 0.4}}

@@ -45,7 +45,7 @@ def test_mpc_depth_heading_tracking_bounds():
     assert all(m["success"] for m in metrics)
 
 
-@pytest.mark.parametrize("env_id", ["auv_env/PathFollowing-v1", "auv_env/StationKeeping-v1"])
+@pytest.mark.parametrize("env_id", ["auv_env/PathFollowing-v1", "auv_env/StationKeeping-v2"])
 def test_mpc_runs_every_task(env_id):
     env = gym.make(env_id)
     mpc = MPCController(env)
@@ -70,7 +70,7 @@ def test_pid_depth_heading_and_station_keeping():
     env = gym.make("auv_env/DepthHeading-v1")
     metrics = _episodes(env, LOSPIDController(env), range(4))
     assert np.mean([m["rms_depth"] for m in metrics]) < 1.5 and np.mean([m["rms_heading"] for m in metrics]) < 0.3
-    env = gym.make("auv_env/StationKeeping-v1")
+    env = gym.make("auv_env/StationKeeping-v2")
     metrics = _episodes(env, LOSPIDController(env), range(4))
     assert not any(m["failed"] for m in metrics) and np.mean([m["rms_distance"] for m in metrics]) < 3.0
 
@@ -115,7 +115,7 @@ def test_controllers_drive_the_native_vector_env():
 
 
 def test_offset_free_estimate_converges_to_a_constant_disturbance():
-    env = gym.make("auv_env/StationKeeping-v1", current=None, disturbance={"kind": "constant", "low": 4.0,
+    env = gym.make("auv_env/StationKeeping-v2", current=None, disturbance={"kind": "constant", "low": 4.0,
                                                                             "high": 4.0})
     mpc = MPCController(env, offset_free=True)
     obs, _ = env.reset(seed=0)

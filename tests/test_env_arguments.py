@@ -72,7 +72,7 @@ def test_step_after_the_end_needs_a_reset():
 
 
 def test_render_history_is_bounded():
-    env = gym.make("auv_env/StationKeeping-v1", render_mode="rgb_array", time_limit=100)
+    env = gym.make("auv_env/StationKeeping-v2", render_mode="rgb_array", time_limit=100)
     env.unwrapped.render_history = 30
     env.reset(seed=0)
     for _ in range(60):

@@ -251,10 +251,10 @@ def test_thruster_lag_delays_response():
 
 
 def test_observe_disturbance_option():
-    env = gym.make("auv_env/StationKeeping-v1", observe_disturbance=True,
+    env = gym.make("auv_env/StationKeeping-v2", observe_disturbance=True,
                    disturbance={"kind": "constant", "low": 4.0, "high": 4.0})
     obs, _ = env.reset(seed=0)
-    base = gym.make("auv_env/StationKeeping-v1").observation_space.shape[0]
+    base = gym.make("auv_env/StationKeeping-v2").observation_space.shape[0]
     assert obs.shape == (base + 3,)
     assert obs[-3] == pytest.approx(0.4)
 

@@ -15,7 +15,7 @@ from agents.study.spec import load_study, study_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
-ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v1", "auv_env/StationKeeping-v1")
+ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v1", "auv_env/StationKeeping-v2")
 MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-oracle": {"oracle": True},
                "los-pid": {}}
 
@@ -98,7 +98,7 @@ def test_quick_study_has_the_full_structure_at_ci_size():
     assert [c["name"] for c in quick["controllers"]] == [c["name"] for c in full["controllers"] if "path" not in c]
     assert [s["stressor"] for s in quick["sweeps"]] == [s["stressor"] for s in full["sweeps"]]
     assert set(quick["scenarios"]) < set(full["scenarios"]) and {e.name for e in study.envs} == {
-        "StationKeeping-v1", "PathFollowing-v1"}
+        "StationKeeping-v2", "PathFollowing-v1"}
     assert study.oracle == "nmpc-oracle" and len(study.tasks()) <= 200
 
 
@@ -194,7 +194,7 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     one = ["--variants", "ppo_nominal", "--envs", "StationKeeping", "--seeds", "0", "--root", root]
     code, out, err = _run_script([*one, "--timesteps", 4096, "--eval-episodes", 1], capsys)
     assert code == 0, err
-    run = script.run_folder(root, "ppo_nominal", "auv_env/StationKeeping-v1", 0)
+    run = script.run_folder(root, "ppo_nominal", "auv_env/StationKeeping-v2", 0)
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["algorithm"] == "ppo" and config["seed"] == 0
     env_kwargs = config["hyperparameters"]["env_kwargs"]
@@ -223,9 +223,9 @@ def test_quick_study_end_to_end_with_a_policy_trained_by_the_script(tmp_path, ca
     finally:
         store.close()
     assert len(rows) == total
-    assert {r["env"] for r in rows if r["controller"].startswith("ppo")} == {"StationKeeping-v1"}
+    assert {r["env"] for r in rows if r["controller"].startswith("ppo")} == {"StationKeeping-v2"}
     report = (out_dir / "report.md").read_text()
-    for text in ("## StationKeeping-v1", "## PathFollowing-v1", "normalised to the oracle `nmpc-oracle`",
+    for text in ("## StationKeeping-v2", "## PathFollowing-v1", "normalised to the oracle `nmpc-oracle`",
                  "Sweep `navigation-noise`", "| ppo-nominal.StationKeeping.s0 | nmpc |"):
         assert text in report
 

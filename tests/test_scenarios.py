@@ -86,7 +86,7 @@ def test_a_delayed_action_arrives_exactly_k_steps_late(k, action_mode):
 
 
 def test_explicit_keywords_override_the_level_and_are_recorded():
-    env = gym.make("auv_env/StationKeeping-v1", scenario="hard", delay=0, success_radius=3.0).unwrapped
+    env = gym.make("auv_env/StationKeeping-v2", scenario="hard", delay=0, success_radius=3.0).unwrapped
     _, info = env.reset(seed=0)
     table = level_table("station_keeping", "hard")
     desc = env.simulation.describe()
@@ -136,7 +136,7 @@ def test_observation_comes_from_the_navigation_estimate_not_the_truth():
 
 
 def test_thruster_failure_happens_in_the_window_and_loads_stay_in_range():
-    env = gym.make("auv_env/StationKeeping-v1", loads={"surge": 0.2, "heave": 0.1, "yaw": 0.3},
+    env = gym.make("auv_env/StationKeeping-v2", loads={"surge": 0.2, "heave": 0.1, "yaw": 0.3},
                    thruster_faults={"failure": 0.0, "failure_time": (4.0, 6.0)}).unwrapped
     authority = np.array(env.simulation.thruster_model.tau_pos)
     for seed in range(5):
@@ -200,7 +200,7 @@ def test_copies_continue_identically_with_every_stressor():
     import copy
     import pickle
 
-    env = gym.make("auv_env/StationKeeping-v1", **EVERYTHING)
+    env = gym.make("auv_env/StationKeeping-v2", **EVERYTHING)
     env.reset(seed=3)
     for _ in range(130):  # past the first refill of both noise blocks
         env.step(np.zeros(3))

@@ -276,11 +276,11 @@ def test_report_files(small_run):
 def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     run = make_run_folder(tmp_path / "ppo_wp")
     out = tmp_path / "cli"
-    args = ["--controllers", f"pid,{run}", "--envs", "auv_env/Waypoint-v1,auv_env/StationKeeping-v1",
+    args = ["--controllers", f"pid,{run}", "--envs", "auv_env/Waypoint-v1,auv_env/StationKeeping-v2",
             "--sweep", "perturbation=0,0.3", "--episodes", "2", "--max-episode-steps", "10", "--no-progress"]
     assert main([*args, "--out", str(out), "--workers", "1"]) == 0
     rows = _rows(out)
-    assert {(r["controller"], r["env"]) for r in rows} == {("pid", "Waypoint-v1"), ("pid", "StationKeeping-v1"),
+    assert {(r["controller"], r["env"]) for r in rows} == {("pid", "Waypoint-v1"), ("pid", "StationKeeping-v2"),
                                                            ("ppo_wp", "Waypoint-v1")}
     assert sorted({r["value"] for r in rows}) == ["0", "0.3"] and len(rows) == 3 * 2 * 2
     capsys.readouterr()

@@ -60,7 +60,7 @@ def test_vector_env_equals_single_envs_thrusters_mode_and_lawnmower():
 
 def test_vector_noise_blocks_refill_identically():
     # Longer than one noise block (128 steps) without resets.
-    ended = _compare_with_single_envs("auv_env/StationKeeping-v1", n=2, steps=300, max_steps=1000,
+    ended = _compare_with_single_envs("auv_env/StationKeeping-v2", n=2, steps=300, max_steps=1000,
                                       disturbance={"kind": "ou", "std": 1.0})
     assert ended == 0
 

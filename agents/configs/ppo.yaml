@@ -30,6 +30,6 @@ auv_env/PathFollowing-v1:
 auv_env/DepthHeading-v1:
   n_timesteps: 1000000
   gamma: 0.98
-auv_env/StationKeeping-v1:
+auv_env/StationKeeping-v2:
   n_timesteps: 1000000
   gamma: 0.98

@@ -25,5 +25,5 @@ auv_env/Waypoint-v1: {}
 auv_env/PathFollowing-v1: {}
 auv_env/DepthHeading-v1:
   gamma: 0.98
-auv_env/StationKeeping-v1:
+auv_env/StationKeeping-v2:
   gamma: 0.98

@@ -19,4 +19,4 @@ default:
 auv_env/Waypoint-v1: {}
 auv_env/DepthHeading-v1: {gamma: 0.98}
 auv_env/PathFollowing-v1: {}
-auv_env/StationKeeping-v1: {gamma: 0.98}
+auv_env/StationKeeping-v2: {gamma: 0.98}

@@ -16,7 +16,7 @@ A study file is YAML (every key but ``controllers`` and ``envs`` optional)::
       - {name: ppo-nom, path: runs/ppo_nom/best_model.zip, envs: [Waypoint-v1]}  # envs: where it runs
     envs:                             # each: an id or {id, name, kwargs, max_episode_steps}
       - auv_env/Waypoint-v1
-      - {id: auv_env/StationKeeping-v1, kwargs: {disturbance: none}}
+      - {id: auv_env/StationKeeping-v2, kwargs: {disturbance: none}}
     scenarios:                        # each: a level name (env keyword scenario=NAME) or {name, kwargs}
       - nominal                       # (nominal = the env's defaults; default: [nominal] without sweeps)
       - hard

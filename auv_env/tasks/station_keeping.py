@@ -39,6 +39,12 @@ class StationKeepingTask(Task):
         position_tolerance: Distance scale of the reward (m).
         heading_tolerance: Heading error scale of the reward (rad).
         heading_weight: Weight of the heading score relative to the position score.
+        approach_weight: Weight of a dense approach score ``exp(-d / approach_scale)`` that rewards closing in from
+            afar, where the precise ``exp(-(d / position_tolerance)^2)`` score is flat (0: none, the v1 reward).
+        approach_scale: Distance scale of the approach score (m).
+        heading_gated: Scale the heading score by the precise position score, so that heading counts only on station
+            (against a cross current the vehicle must turn away from the target heading to hold position; an
+            ungated heading score makes holding the heading and drifting a local optimum). False: the v1 reward.
         lost_distance: Distance (m) at which the episode fails.
         success_rms_distance: Episode success needs an RMS distance below this (m).
         success_radius: If set (m), episode success also needs the vehicle to have stayed within this 3-D distance
@@ -62,18 +68,25 @@ class StationKeepingTask(Task):
     def __init__(self, depth_range: Sequence[float] = (5.0, 20.0), start_offset: float = 3.0,
                  start_depth_offset: float = 1.0, start_heading_error: float = 0.5,
                  position_tolerance: float = 1.0, heading_tolerance: float = 0.3, heading_weight: float = 0.25,
+                 approach_weight: float = 0.5, approach_scale: float = 5.0, heading_gated: bool = True,
                  lost_distance: float = 25.0, success_rms_distance: float = 2.0,
                  success_radius: float | None = None, hold_time: float = 0.0) -> None:
         owner = "StationKeeping"
         self.depth_range = check_range(owner, "depth_range", depth_range, minimum=0.0)
         check_positive(owner, position_tolerance=position_tolerance, heading_tolerance=heading_tolerance,
-                       lost_distance=lost_distance, success_rms_distance=success_rms_distance)
+                       lost_distance=lost_distance, success_rms_distance=success_rms_distance,
+                       approach_scale=approach_scale)
         for key, value in (("start_offset", start_offset), ("start_depth_offset", start_depth_offset),
-                           ("start_heading_error", start_heading_error), ("heading_weight", heading_weight)):
+                           ("start_heading_error", start_heading_error), ("heading_weight", heading_weight),
+                           ("approach_weight", approach_weight)):
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{owner}: {key} must be a non-negative number, got {value!r}")
         self.start_offset, self.start_depth_offset = float(start_offset), float(start_depth_offset)
         self.start_heading_error, self.heading_weight = float(start_heading_error), float(heading_weight)
+        self.approach_weight, self.approach_scale = float(approach_weight), float(approach_scale)
+        if not isinstance(heading_gated, bool):
+            raise ValueError(f"{owner}: heading_gated must be True or False, got {heading_gated!r}")
+        self.heading_gated = heading_gated
         self.position_tolerance, self.heading_tolerance = float(position_tolerance), float(heading_tolerance)
         self.lost_distance, self.success_rms_distance = float(lost_distance), float(success_rms_distance)
         if success_radius is not None:
@@ -107,13 +120,21 @@ class StationKeepingTask(Task):
 
     def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
                  t: Any) -> TaskStep:
-        """Reward: ``exp(-(d / position_tolerance)^2) + heading_weight exp(-(e_psi / heading_tolerance)^2)``."""
+        """Reward: ``P (1 + heading_weight H) + approach_weight exp(-d / approach_scale)`` (v2).
+
+        ``P = exp(-(d / position_tolerance)^2)`` is the on-station score, ``H = exp(-(e_psi / heading_tolerance)^2)``
+        the heading score; with ``heading_gated=False`` the heading score is added instead of gated, ``P +
+        heading_weight H`` (v1, which with ``approach_weight=0`` is the whole v1 reward).
+        """
         dx, dy, dz = ref["target_x"] - s[0], ref["target_y"] - s[1], ref["target_z"] - s[2]
         distance = ops.sqrt(dx * dx + dy * dy + dz * dz)
         ex, ey = body_frame_error(ops, dx, dy, s[3])
         e_psi = wrap_angle(ref["target_psi"] - s[3])
-        reward = ops.exp(-(distance / self.position_tolerance) ** 2) + self.heading_weight * ops.exp(
-            -(e_psi / self.heading_tolerance) ** 2)
+        on_station = ops.exp(-(distance / self.position_tolerance) ** 2)
+        heading_score = self.heading_weight * ops.exp(-(e_psi / self.heading_tolerance) ** 2)
+        reward = on_station * (1.0 + heading_score) if self.heading_gated else on_station + heading_score
+        if self.approach_weight:
+            reward = reward + self.approach_weight * ops.exp(-distance / self.approach_scale)
         obs = [
             ops.clip(ex / 10.0, -_CLIP, _CLIP),
             ops.clip(ey / 10.0, -_CLIP, _CLIP),
