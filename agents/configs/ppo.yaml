@@ -25,11 +25,15 @@ default:
 auv_env/Waypoint-v1:
   n_envs: 64
   n_steps: 64
+# The longer tasks evaluate every 50k steps (20 episodes of 500-600 steps cost about as much as 20k training steps).
 auv_env/PathFollowing-v1:
   n_timesteps: 1000000
+  eval_freq: 50000
 auv_env/DepthHeading-v1:
   n_timesteps: 1000000
   gamma: 0.98
+  eval_freq: 50000
 auv_env/StationKeeping-v2:
   n_timesteps: 1000000
   gamma: 0.98
+  eval_freq: 50000
