@@ -50,6 +50,7 @@ regressors updates the model parameters online from the measured trajectory.
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import logging
 import math
@@ -59,7 +60,7 @@ import subprocess
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -77,11 +78,13 @@ from coefficients.schema import HYDRODYNAMIC_NAMES
 log = logging.getLogger(__name__)
 SOLVERS = ("rti", "gn", "ipopt")
 #: QP solvers of the Gauss-Newton routes: ``hpipm`` gets the sparse OCP-structured QP, the others the condensed one.
-QP_SOLVERS = ("hpipm", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
+QP_SOLVERS = ("hpipm", "hpipm-casadi", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
 #: Weights the MPC adds to every task's cost: control effort, control rate (per step) and the terminal factor.
 GENERIC_WEIGHTS = {"effort": 0.5, "rate": 2.0, "terminal": 5.0}
 #: Weight of the shooting gaps (l1) in the merit function of the Gauss-Newton line search.
 MERIT_PENALTY = 1e3
+#: Residual tolerances of the direct HPIPM route (stationarity, equality, inequality, complementarity).
+DIRECT_HPIPM_TOLERANCE = 1e-6
 #: Smallest step of the real-time iteration's merit check (a full step that raises the merit is halved down to it).
 RTI_MIN_STEP = 0.25
 N_THETA = len(ModelParameters._fields)
@@ -215,7 +218,9 @@ class NMPC:
         self._build_stage_functions()
         if config.solver == "ipopt":
             self.solver = None  # the NLP is built at the first solve (a cost-only user never pays for it)
-        elif config.qp_solver == "hpipm":
+        elif config.qp_solver == "hpipm" and HpipmOcp.available():
+            self._build_direct_hpipm()
+        elif config.qp_solver in ("hpipm", "hpipm-casadi"):
             self._build_sparse_qp()
         else:
             self._build_condensed_qp()
@@ -287,12 +292,17 @@ class NMPC:
         cost = ca.sumsqr(self.R_sx.map(N)(Xs, U, P[:, :N])) + ca.sumsqr(self.RT_sx(X[:, N - 1], P[:, N]))
         return ca.Function("auv_mpc_merit", [x0, X, U, P], [cost + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))])
 
-    def _compile(self, qp_data: ca.Function) -> None:
-        """The QP-data function (stage code inside, mapped), the merit, one step and the rollout, compiled together."""
+    def _compile(self, qp_data: ca.Function) -> Path | None:
+        """Compile the QP-data function (stage code inside, mapped), the merit, one step and the rollout together.
+
+        Returns the library (None: CasADi's virtual machine runs them).
+        """
         functions = [qp_data, self._merit_function(), self.F_sx, self.rollout]
-        if self.config.jit:
-            functions = compiled(functions)
+        library = compiled_library(functions) if self.config.jit else None
+        if library is not None:
+            functions = [ca.external(f.name(), str(library)) for f in functions]
         self.qp_data, self.merit, self.F, self.rollout = functions
+        return library
 
     def stage_cost(self, x_aug: np.ndarray, u: np.ndarray, p_stage: np.ndarray) -> float:
         """The stage cost ``l(x, u, p)`` (sum of squared residuals), for closed-loop cost accounting."""
@@ -307,6 +317,69 @@ class NMPC:
         gaps = f - X  # F(x_k, u_k) - x_{k+1}
         cost = ca.sumsqr(r) + ca.sumsqr(rt) + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))  # l1 merit
         return A, B, r, Jx, Ju, rt, Jxt, gaps, cost
+
+    def _build_direct_hpipm(self) -> None:
+        """The OCP-structured QP for HPIPM called directly (:class:`HpipmOcp`).
+
+        One mapped stage function returns every stage's blocks in HPIPM's layout (``A, B, b, Q, S, R, q, r`` and
+        the bounds), packed column-major into one vector the solver reads in place; x0 is fixed, hence stage 0 has
+        no state.
+        """
+        N, nx, nu, nd = self.N, self.nx, self.nu, self.n_thr
+        x, u, p = ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("p", self.np)
+        f, A, B, r, Jx, Ju = self.stage(x, u, p)
+        reg = 1e-8  # as the sparse QP: keeps every Hessian block positive definite
+        stage_qp = ca.Function("auv_mpc_stage_qp", [x, u, p], [
+            f, A, B, ca.mtimes(Jx.T, Jx) + reg * ca.DM.eye(nx), ca.mtimes(Ju.T, Jx),
+            ca.mtimes(Ju.T, Ju) + reg * ca.DM.eye(nu), ca.mtimes(Jx.T, r), ca.mtimes(Ju.T, r), ca.sumsqr(r)])
+        rt, Jxt = self.terminal(x, p)
+        terminal_qp = ca.Function("auv_mpc_terminal_qp", [x, p], [
+            ca.mtimes(Jxt.T, Jxt) + reg * ca.DM.eye(nx), ca.mtimes(Jxt.T, rt), ca.sumsqr(rt)])
+        x0, X, U, P = ca.MX.sym("x0", nx), ca.MX.sym("X", nx, N), ca.MX.sym("U", nu, N), ca.MX.sym("P", self.np, N + 1)
+        Xs = ca.horzcat(x0, X[:, : N - 1]) if N > 1 else x0
+        f, A, B, Q, S, R, q, rr, cost = stage_qp.map(N)(Xs, U, P[:, :N])
+        Qt, qt, cost_t = terminal_qp(X[:, N - 1], P[:, N])
+        gaps = f - X
+        D = ca.DM(self.D)
+        bounded = [i for i in range(nx) if np.isfinite(self.x_lb[i]) or np.isfinite(self.x_ub[i])]
+        big = 1e8  # a one-sided state bound: the other side far away
+        lbx = ca.fmax(ca.DM(self.x_lb[bounded]) - X[bounded, :], -big) if bounded else ca.MX(0, N)
+        ubx = ca.fmin(ca.DM(self.x_ub[bounded]) - X[bounded, :], big) if bounded else ca.MX(0, N)
+        blocks = {"A": A, "B": B, "b": gaps, "Q": ca.horzcat(Q, Qt), "S": S, "R": R, "q": ca.horzcat(q, qt), "r": rr,
+                  "lbu": -1.0 - U, "ubu": 1.0 - U, "lg": ca.DM(self.f_min) - ca.mtimes(D, U),
+                  "ug": ca.DM(self.f_max) - ca.mtimes(D, U), "lbx": lbx, "ubx": ubx}
+        offsets, start = {}, 0
+        for name, block in blocks.items():
+            offsets[name] = start
+            start += block.numel()
+        merit = ca.sum2(cost) + cost_t + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))
+        packed = ca.vertcat(*[ca.vec(ca.densify(b)) for b in blocks.values()])
+        self.hpipm = HpipmOcp(N, nx, nu, nd, bounded, offsets, start, self.D, self.config.solver_options)
+        library = self._compile(ca.Function("auv_mpc_ocp_data", [x0, X, U, P], [packed, merit]))
+        self._ocp_data, self.qp_data = self.qp_data, self._direct_data
+        self._inputs = [np.zeros(nx), np.zeros((nx, N), order="F"), np.zeros((nu, N), order="F"),
+                        np.zeros((self.np, N + 1), order="F")]
+        self._merit_out = np.zeros(1)
+        self._buffer_call = None if library is None else BufferCall(
+            library, "auv_mpc_ocp_data", self._inputs, [self.hpipm.data, self._merit_out])
+        self.gn_step = self._direct_step
+
+    def _direct_data(self, x0: np.ndarray, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> tuple[float]:
+        """Evaluate the QP data into the solver's buffer; returns ``(merit,)`` (the data stay in the buffer)."""
+        if self._buffer_call is None:  # no compiler: CasADi's virtual machine, then a copy
+            packed, merit = self._ocp_data(x0, X, U, P)
+            self.hpipm.data[:] = packed.nonzeros()
+            return (float(merit),)
+        for buffer, value in zip(self._inputs, (x0, X, U, P)):
+            buffer[...] = value
+        self._buffer_call()
+        return (float(self._merit_out[0]),)
+
+    def _direct_step(self, data: tuple, X: np.ndarray, U: np.ndarray, x0: np.ndarray, P: np.ndarray) -> tuple:
+        """The step ``(dX, dU)`` of the QP whose data :meth:`_direct_data` left in the solver's buffer."""
+        if not self.hpipm.solve():
+            return np.full((self.nx, self.N), np.nan), np.full((self.nu, self.N), np.nan)
+        return self.hpipm.dX.copy(), self.hpipm.dU.copy()
 
     def _build_sparse_qp(self) -> None:
         """The OCP-structured QP in ``[du0, dx1, du1, ..., dx_N]`` for HPIPM (x0 is fixed, hence eliminated)."""
@@ -581,6 +654,171 @@ class NMPC:
         return out
 
 
+class HpipmOcp:
+    """HPIPM's OCP QP interior point, called directly through the library CasADi's wheel ships (``libhpipm.so``).
+
+    Why not ``casadi.conic("hpipm")``: that interface gives every state a box constraint (±1e8 where there is none:
+    15 spurious two-sided bounds per stage here), allocates HPIPM's workspace on every call and copies the sparse
+    QP into blocks. Here the dimensions and workspace are created once; the stage blocks come packed (column-major,
+    one vector: ``data``, laid out by ``offsets``) from the compiled QP-data function and HPIPM reads them in place;
+    only the controls and the bounded states carry box constraints. Stage 0 has no state (x0 is fixed).
+
+    Args:
+        N, nx, nu, ng: Horizon, state, control and general-constraint (thrust polytope) sizes.
+        bounded: Indices of the states with a bound.
+        offsets: Start of each block in ``data`` (``A, B, b, Q, S, R, q, r, lbu, ubu, lg, ug, lbx, ubx``).
+        size: Length of ``data``.
+        D: The thrust polytope's constant matrix (``ng x nu``): ``lg <= D du <= ug``.
+        solver_options: ``{"hpipm": {...}}`` with ``mode`` (``speed_abs`` default, ``speed``, ``balance``,
+            ``robust``) and any of :data:`HpipmOcp.OPTIONS`.
+    """
+
+    #: HPIPM's IPM arguments settable here and their C types.
+    OPTIONS: ClassVar[dict[str, Any]] = {"iter_max": ctypes.c_int, "mu0": ctypes.c_double, "tol_stat": ctypes.c_double,
+               "tol_eq": ctypes.c_double, "tol_ineq": ctypes.c_double, "tol_comp": ctypes.c_double,
+               "alpha_min": ctypes.c_double, "reg_prim": ctypes.c_double, "warm_start": ctypes.c_int,
+               "pred_corr": ctypes.c_int, "cond_pred_corr": ctypes.c_int, "ric_alg": ctypes.c_int,
+               "split_step": ctypes.c_int}
+    MODES: ClassVar[dict[str, int]] = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
+    _lib: Any = None
+
+    @classmethod
+    def library(cls) -> Any:
+        """CasADi's ``libhpipm.so`` (ctypes), or None where it is missing or lacks the functions used here."""
+        if cls._lib is None:
+            try:
+                lib = ctypes.CDLL(str(Path(ca.__file__).parent / "libhpipm.so"))
+                for name in ("dim", "", "sol", "ipm_arg", "ipm_ws"):
+                    stem = f"d_ocp_qp_{name}_" if name else "d_ocp_qp_"
+                    getattr(lib, stem + "strsize").restype = ctypes.c_size_t
+                    getattr(lib, stem + "memsize").restype = ctypes.c_size_t
+                for name in ("d_ocp_qp_dim_set_all", "d_ocp_qp_set_all", "d_ocp_qp_ipm_solve", "d_ocp_qp_sol_get_all",
+                             "d_ocp_qp_ipm_get_status", "d_ocp_qp_ipm_arg_set_default"):
+                    getattr(lib, name)
+                cls._lib = lib
+            except (OSError, AttributeError) as exc:
+                log.warning("MPC: HPIPM cannot be called directly (%s); using CasADi's HPIPM interface", exc)
+                cls._lib = False
+        return cls._lib or None
+
+    @classmethod
+    def available(cls) -> bool:
+        """Whether the direct route works here."""
+        return cls.library() is not None
+
+    def __init__(self, N: int, nx: int, nu: int, ng: int, bounded: list[int], offsets: dict[str, int], size: int,
+                 D: np.ndarray, solver_options: dict[str, Any]) -> None:
+        lib = self.library()
+        options = dict(solver_options)
+        hp = dict(options.pop("hpipm", {}))
+        if options:
+            raise ValueError(f"solver_options for qp_solver='hpipm' take only 'hpipm': {{...}}, got {sorted(options)}")
+        mode = hp.pop("mode", "speed_abs")
+        if mode not in self.MODES:
+            raise ValueError(f"hpipm mode must be one of {list(self.MODES)}, got {mode!r}")
+        hp.setdefault("iter_max", 30)
+        for name in ("tol_stat", "tol_eq", "tol_ineq", "tol_comp"):  # HPIPM's 1e-8: ~20 % more iterations, no
+            hp.setdefault(name, DIRECT_HPIPM_TOLERANCE)  # better closed loop (the RTI's own error is larger)
+        unknown = sorted(set(hp) - set(self.OPTIONS))
+        if unknown:
+            raise ValueError(f"unknown hpipm option(s) {unknown}; known: {sorted(self.OPTIONS)}")
+        nb = len(bounded)
+        stages = N + 1
+        self.N, self.nx, self.nu = N, nx, nu
+        self._keep: list[Any] = []  # every buffer HPIPM holds a pointer to
+
+        def ints(values: list[int]) -> Any:
+            array = (ctypes.c_int * len(values))(*values)
+            self._keep.append(array)
+            return array
+
+        def struct(kind: str, *args: Any) -> Any:
+            stem = f"d_ocp_qp_{kind}_" if kind else "d_ocp_qp_"
+            obj = ctypes.create_string_buffer(int(getattr(lib, stem + "strsize")()))
+            mem = ctypes.create_string_buffer(int(getattr(lib, stem + "memsize")(*args)) + 64)
+            self._keep += [obj, mem]
+            getattr(lib, stem + "create")(*args, obj, mem)
+            return obj
+
+        dims = ([0] + [nx] * N, [nu] * N + [0], [0] + [nb] * N, [nu] * N + [0], [ng] * N + [0], [0] * stages)
+        self._dim = struct("dim", N)
+        lib.d_ocp_qp_dim_set_all(*[ints(d) for d in dims], self._dim)
+        self._qp, self._sol = struct("", self._dim), struct("sol", self._dim)
+        self._arg = struct("ipm_arg", self._dim)
+        lib.d_ocp_qp_ipm_arg_set_default(self.MODES[mode], self._arg)
+        for name, value in hp.items():
+            getattr(lib, f"d_ocp_qp_ipm_arg_set_{name}")(ctypes.byref(self.OPTIONS[name](value)), self._arg)
+        self._ws = struct("ipm_ws", self._dim, self._arg)
+        self.data = np.zeros(size)
+        scratch = np.zeros(2 * (nx + nu + nb + ng) + 8)  # blocks of size 0 and outputs not read
+        D_col = np.asfortranarray(D, dtype=float).ravel(order="F")
+        C_col = np.zeros(ng * nx + 1)
+        self._keep += [self.data, scratch, D_col, C_col]
+
+        def at(array: np.ndarray, offset: int = 0) -> Any:
+            return ctypes.cast(array.ctypes.data + 8 * offset, ctypes.POINTER(ctypes.c_double))
+
+        def table(pointers: list[Any], kind: Any = ctypes.c_double) -> Any:
+            array = (ctypes.POINTER(kind) * stages)(*pointers)
+            self._keep.append(array)
+            return array
+
+        none = at(scratch)
+
+        def blocks(name: str, size_k: int, first: int, last: int, shift: int = 0) -> Any:
+            # stage k in [first, last] at offsets[name] + (k - shift) * size_k; the others have size 0
+            return table([at(self.data, offsets[name] + (k - shift) * size_k) if first <= k <= last else none
+                          for k in range(stages)])
+
+        idx_u = np.arange(nu, dtype=np.int32)
+        idx_x = np.asarray([*bounded, 0], dtype=np.int32)
+        idxs_rev = -np.ones(nx + nu + ng + 1, dtype=np.int32)
+        idxs = np.zeros(1, dtype=np.int32)
+        self._keep += [idx_u, idx_x, idxs_rev, idxs]
+        int_ptr = ctypes.POINTER(ctypes.c_int)
+
+        def int_table(array: np.ndarray) -> Any:
+            return table([array.ctypes.data_as(int_ptr)] * stages, ctypes.c_int)
+
+        zeros = table([none] * stages)
+        self._set_all = (
+            blocks("A", nx * nx, 1, N - 1), blocks("B", nx * nu, 0, N - 1), blocks("b", nx, 0, N - 1),
+            blocks("Q", nx * nx, 1, N), blocks("S", nu * nx, 1, N - 1), blocks("R", nu * nu, 0, N - 1),
+            blocks("q", nx, 1, N), blocks("r", nu, 0, N - 1),
+            int_table(idx_x), blocks("lbx", nb, 1, N, 1), blocks("ubx", nb, 1, N, 1),
+            int_table(idx_u), blocks("lbu", nu, 0, N - 1), blocks("ubu", nu, 0, N - 1),
+            table([at(C_col)] * stages), table([at(D_col)] * stages), blocks("lg", ng, 0, N - 1),
+            blocks("ug", ng, 0, N - 1), zeros, zeros, zeros, zeros, int_table(idxs), int_table(idxs_rev), zeros, zeros,
+            self._qp)
+        self._dU = np.zeros(nu * N)
+        self._dX = np.zeros(nx * N)
+        out = np.zeros((stages, 2 * (nx + nu + nb + ng) + 8))
+        self._keep += [self._dU, self._dX, out]
+        self.dU = self._dU.reshape((nu, N), order="F")
+        self.dX = self._dX.reshape((nx, N), order="F")
+        rows = [table([at(out[k]) for k in range(stages)]) for _ in range(7)]
+        self._get_all = (self._sol, table([at(self._dU, k * nu) if k < N else none for k in range(stages)]),
+                         table([at(self._dX, (k - 1) * nx) if k > 0 else none for k in range(stages)]),
+                         zeros, zeros, *rows[:5], zeros, zeros)
+        self._status = ctypes.c_int()
+        self.lib = lib
+
+    def solve(self) -> bool:
+        """Solve the QP in :attr:`data`; the step is in :attr:`dX` (nx, N) and :attr:`dU` (nu, N). Returns success."""
+        lib = self.lib
+        lib.d_ocp_qp_set_all(*self._set_all)
+        lib.d_ocp_qp_ipm_solve(self._qp, self._sol, self._arg, self._ws)
+        lib.d_ocp_qp_sol_get_all(*self._get_all)
+        lib.d_ocp_qp_ipm_get_status(self._ws, ctypes.byref(self._status))
+        return self._status.value == 0
+
+    def iterations(self) -> int:
+        """IPM iterations of the last solve."""
+        value = ctypes.c_int()
+        self.lib.d_ocp_qp_ipm_get_iter(self._ws, ctypes.byref(value))
+        return value.value
+
+
 def _task_base() -> type:
     from auv_env.tasks.base import Task
 
@@ -594,10 +832,16 @@ def compiled(functions: list[ca.Function], flags: str = "-O1") -> list[ca.Functi
     ``$AUV_ENV_CACHE`` or ``~/.cache/auv_env/casadi``. Without a working compiler the interpreted functions are
     returned (with a warning): same results, slower.
     """
+    library = compiled_library(functions, flags)
+    return functions if library is None else [ca.external(f.name(), str(library)) for f in functions]
+
+
+def compiled_library(functions: list[ca.Function], flags: str = "-O1") -> Path | None:
+    """The cached shared library of ``functions`` (see :func:`compiled`), or None without a working compiler."""
     compiler = shutil.which("gcc") or shutil.which("cc")
     if compiler is None:
         log.warning("MPC: no C compiler found; using CasADi's virtual machine")
-        return functions
+        return None
     name = functions[0].name()
     generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
     for function in functions:
@@ -617,11 +861,48 @@ def compiled(functions: list[ca.Function], flags: str = "-O1") -> list[ca.Functi
             os.replace(partial, library)  # atomic: parallel builds of the same problem do not clash
         except (subprocess.SubprocessError, OSError) as exc:
             log.warning("MPC: compiling the model failed (%s); using CasADi's virtual machine", exc)
-            return functions
+            return None
         finally:
             source.unlink(missing_ok=True)
             partial.unlink(missing_ok=True)
-    return [ca.external(f.name(), str(library)) for f in functions]
+    return library
+
+
+class BufferCall:
+    """A compiled CasADi function called through ctypes on fixed numpy buffers: no conversion of inputs or outputs.
+
+    CasADi's Python call turns every output into a DM and numpy conversion copies it element-wise (0.4-1.3 ms for
+    the ~10^4 QP-data entries at N = 20, more than computing them); here the generated C function
+    (``name(arg, res, iw, w, mem)``, CasADi's codegen calling convention) writes straight into ``outputs``.
+    Inputs and outputs are dense, column-major, float64 and stay allocated as long as this object.
+    """
+
+    def __init__(self, library: Path, name: str, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> None:
+        lib = ctypes.CDLL(str(library))
+        function, work = getattr(lib, name), getattr(lib, f"{name}_work")
+        sizes = [ctypes.c_longlong() for _ in range(4)]  # casadi_int: long long in CasADi's codegen
+        if work(*[ctypes.byref(v) for v in sizes]):
+            raise RuntimeError(f"{name}_work failed")
+        n_arg, n_res, n_iw, n_w = (int(v.value) for v in sizes)
+        for array in inputs + outputs:
+            if array.dtype != np.float64 or not array.flags.f_contiguous:
+                raise ValueError("BufferCall buffers must be float64 and column-major contiguous")
+        self._arg = (ctypes.c_void_p * max(n_arg, len(inputs)))(*[a.ctypes.data for a in inputs])
+        self._res = (ctypes.c_void_p * max(n_res, len(outputs)))(*[a.ctypes.data for a in outputs])
+        self._iw = np.zeros(max(n_iw, 1), dtype=np.int64)
+        self._w = np.zeros(max(n_w, 1))
+        self._keep = (lib, inputs, outputs)
+        function.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_int]
+        function.restype = ctypes.c_int
+        if hasattr(lib, f"{name}_incref"):
+            getattr(lib, f"{name}_incref")()
+        self._call = function
+        self._args = (self._arg, self._res, self._iw.ctypes.data, self._w.ctypes.data, 0)
+
+    def __call__(self) -> None:
+        """Evaluate: the inputs' current values into the outputs."""
+        if self._call(*self._args):
+            raise RuntimeError("compiled QP-data function failed")
 
 
 class RecursiveLeastSquares:

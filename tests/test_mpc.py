@@ -2,6 +2,7 @@
 
 import time
 
+import casadi as ca
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -67,10 +68,11 @@ def warm_problems():
     return env, problems
 
 
-@pytest.mark.parametrize("qp_solver", ["hpipm", "daqp"])
+@pytest.mark.parametrize("qp_solver", ["hpipm", "hpipm-casadi", "daqp"])
 def test_gauss_newton_routes_agree_with_ipopt(warm_problems, qp_solver):
-    """Converged Gauss-Newton (``gn``) on either QP reaches IPOPT's first control within 1e-3 (the same KKT point;
-    IPOPT's tolerance 1e-6), and two warm-started real-time iterations within 0.05."""
+    """Converged Gauss-Newton (``gn``) on any QP (HPIPM direct or through CasADi's conic, condensed DAQP) reaches
+    IPOPT's first control within 1e-3 (the same KKT point; IPOPT's tolerance 1e-6), and two warm-started real-time
+    iterations within 0.05."""
     env, problems = warm_problems
     gn = MPCController(env, horizon=10, solver="gn", qp_solver=qp_solver, max_iter=50)
     rti = MPCController(env, horizon=10, solver="rti", qp_solver=qp_solver)
@@ -238,3 +240,48 @@ def test_rti_closed_loop_cost_matches_ipopt_on_path_following():
     costs = {solver: _closed_loop_cost(env, MPCController(env, horizon=40, solver=solver), 1000, 40)
              for solver in ("ipopt", "rti")}
     assert costs["rti"] < 1.03 * costs["ipopt"], costs
+
+
+def test_direct_hpipm_data_and_step_match_references():
+    """The packed QP data through the ctypes buffer call equal CasADi's own evaluation of the same compiled function
+    (to rounding), and the direct HPIPM step (only controls and bounded states boxed; tolerance 1e-10) equals the
+    exact solution of the same QP by an active-set solver (CasADi's qrqp on the sparse QP of the hpipm-casadi
+    route) within 1e-5 (states: relative, thrusts are in N), with a depth bound that binds. Measured: 1.7e-6
+    (1.7e-5 at HPIPM's 1e-8, CasADi's HPIPM interface 6e-5, the default 1e-6 4e-4)."""
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    env.reset(seed=3)
+    z = float(env.unwrapped.state[2])
+    tight = {"hpipm": {f"tol_{k}": 1e-10 for k in ("stat", "eq", "ineq", "comp")}}
+    direct, sparse = (MPCController(env, horizon=8, qp_solver=q, depth_bounds=(z - 0.05, z + 0.05),
+                                    solver_options=tight if q == "hpipm" else {}) for q in ("hpipm", "hpipm-casadi"))
+    nmpc = direct.nmpc
+    assert hasattr(nmpc, "hpipm") and nmpc._buffer_call is not None
+    state = np.asarray(env.unwrapped.state, dtype=float)
+    x0 = direct.augmented_state(0, direct.views[0], state)
+    P = nmpc.parameters(direct.stage_references(0, direct.views[0], state), direct.theta, np.zeros(2))
+    rng = np.random.default_rng(0)
+    U = rng.uniform(-0.3, 0.3, (3, nmpc.N))
+    X = np.asarray(nmpc.rollout(x0, U, P[:, : nmpc.N])) + rng.normal(0, 1e-3, (nmpc.nx, nmpc.N))  # with gaps
+    (merit,) = nmpc.qp_data(x0, X, U, P)
+    packed, merit_casadi = nmpc._ocp_data(x0, X, U, P)
+    np.testing.assert_allclose(nmpc.hpipm.data, np.asarray(packed).ravel(), rtol=1e-12, atol=1e-12)
+    assert merit == pytest.approx(float(merit_casadi), rel=1e-12)
+    dX, dU = nmpc.gn_step((merit,), X, U, x0, P)
+    H, g, A, lba, uba, lbx, ubx, _ = sparse.nmpc.qp_data(x0, X, U, P)
+    exact = ca.conic("exact", "qrqp", {"h": H.sparsity(), "a": A.sparsity()},
+                     {"print_iter": False, "print_header": False, "error_on_fail": True})
+    w = np.asarray(exact(h=H, g=g, a=A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]).ravel()
+    assert np.abs(dU).max() > 0.5  # a real step, with active bounds
+    np.testing.assert_allclose(dU, w[sparse.nmpc._iu].reshape(nmpc.N, 3).T, atol=1e-5)
+    np.testing.assert_allclose(dX, w[sparse.nmpc._ix].reshape(nmpc.N, nmpc.nx).T, rtol=1e-5, atol=1e-5)  # N
+    depth = X[2] + dX[2]
+    assert depth.min() > z - 0.05 - 1e-6 and depth.max() < z + 0.05 + 1e-6
+    assert depth.min() < z - 0.05 + 1e-4 or depth.max() > z + 0.05 - 1e-4  # the bound binds
+
+
+def test_direct_hpipm_options_are_checked():
+    env = gym.make("auv_env/Waypoint-v1")
+    with pytest.raises(ValueError, match="unknown hpipm option"):
+        MPCController(env, horizon=5, solver_options={"hpipm": {"bogus": 1}})
+    with pytest.raises(ValueError, match="hpipm mode"):
+        MPCController(env, horizon=5, solver_options={"hpipm": {"mode": "fast"}})
