@@ -359,10 +359,20 @@ class NMPC:
         self._ocp_data, self.qp_data = self.qp_data, self._direct_data
         self._inputs = [np.zeros(nx), np.zeros((nx, N), order="F"), np.zeros((nu, N), order="F"),
                         np.zeros((self.np, N + 1), order="F")]
-        self._merit_out = np.zeros(1)
+        self._merit_out, self._merit_only = np.zeros(1), np.zeros(1)
         self._buffer_call = None if library is None else BufferCall(
             library, "auv_mpc_ocp_data", self._inputs, [self.hpipm.data, self._merit_out])
+        if library is not None:  # the RTI's merit check on the same input buffers
+            self._merit_call = BufferCall(library, "auv_mpc_merit", self._inputs, [self._merit_only])
+            self.merit = self._direct_merit
         self.gn_step = self._direct_step
+
+    def _direct_merit(self, x0: np.ndarray, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> float:
+        """The l1 merit through the buffer call (the compiled ``auv_mpc_merit``)."""
+        for buffer, value in zip(self._inputs, (x0, X, U, P)):
+            buffer[...] = value
+        self._merit_call()
+        return float(self._merit_only[0])
 
     def _direct_data(self, x0: np.ndarray, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> tuple[float]:
         """Evaluate the QP data into the solver's buffer; returns ``(merit,)`` (the data stay in the buffer)."""

@@ -35,8 +35,9 @@ from agents.evaluate import run_episodes
 from agents.mpc import MPCController
 
 TASKS = ("Waypoint", "PathFollowing", "DepthHeading", "StationKeeping")
-ROUTES = {"rti-hpipm": {"solver": "rti", "qp_solver": "hpipm"}, "rti-daqp": {"solver": "rti", "qp_solver": "daqp"},
-          "ipopt": {"solver": "ipopt"}, "do-mpc": None}
+ROUTES = {"rti-hpipm": {"solver": "rti", "qp_solver": "hpipm"},
+          "rti-hpipm-casadi": {"solver": "rti", "qp_solver": "hpipm-casadi"},
+          "rti-daqp": {"solver": "rti", "qp_solver": "daqp"}, "ipopt": {"solver": "ipopt"}, "do-mpc": None}
 
 
 class DoMPCController(Controller):
@@ -164,6 +165,99 @@ def closed_loop(task: str, steps: int, horizon: int, route: str, episodes: int, 
             "failures": int(controller.stats["failures"]), "solves": int(controller.stats["solves"])}
 
 
+class PartTimer:
+    """Wall time per named part of the controller's step, by wrapping the NMPC's bound methods (analysis only)."""
+
+    def __init__(self) -> None:
+        self.totals: dict[str, float] = {}
+        self.calls: dict[str, int] = {}
+
+    def wrap(self, owner: Any, attribute: str, part: str) -> None:
+        """Time every call of ``owner.attribute`` as ``part``."""
+        inner = getattr(owner, attribute)
+
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            start = time.perf_counter()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                self.totals[part] = self.totals.get(part, 0.0) + time.perf_counter() - start
+                self.calls[part] = self.calls.get(part, 0) + 1
+
+        setattr(owner, attribute, timed)
+
+
+def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[str, Any]:
+    """Where one control step's time goes: per-step means (ms) of each part over one seeded closed loop.
+
+    Parts: ``refs`` (the task's reference over the horizon) and ``params`` (packing the parameter matrix);
+    ``qp_data`` (one compiled call: stage linearisation - exact step and Jacobians, mapped over the horizon - and
+    the QP blocks; ``linearise`` times the mapped stage function alone, compiled alike, on the same inputs, as a
+    share of it); ``qp`` (the QP solver); ``merit`` (the RTI's step check); ``other``: the rest of the step (Python
+    bookkeeping: warm start, shift, fallbacks, conversions). Also the mean QPs and IPM iterations per step.
+    """
+    import casadi as ca
+
+    from agents.mpc import BufferCall, compiled_library
+
+    env = auv_env.make(f"auv_env/{task}-v1", max_episode_steps=steps)
+    controller = MPCController(env, horizon=horizon, **ROUTES[route])
+    nmpc, timer = controller.nmpc, PartTimer()
+    for owner, attribute, part in ((controller, "stage_references", "refs"), (nmpc, "parameters", "params"),
+                                   (nmpc, "qp_data", "qp_data"), (nmpc, "gn_step", "qp"), (nmpc, "merit", "merit"),
+                                   (controller, "wrench", "step")):
+        timer.wrap(owner, attribute, part)
+    iterations: list[int] = []
+    if hasattr(nmpc, "hpipm"):
+        solve = nmpc.hpipm.solve
+
+        def counted() -> bool:
+            ok = solve()
+            iterations.append(nmpc.hpipm.iterations())
+            return ok
+
+        nmpc.hpipm.solve = counted
+    samples: list[tuple] = []
+    qp_data = nmpc.qp_data
+
+    def sampled(x0: Any, X: Any, U: Any, P: Any) -> Any:
+        if len(samples) < 50:
+            samples.append((np.array(x0), np.array(X), np.array(U), np.array(P)))
+        return qp_data(x0, X, U, P)
+
+    nmpc.qp_data = sampled
+    obs, _ = env.reset(seed=seed)
+    done, n = False, 0
+    while not done and n < steps:
+        action, _ = controller.predict(obs, episode_start=np.array([n == 0]))
+        obs, _, terminated, truncated, _ = env.step(action)
+        done, n = terminated or truncated, n + 1
+    N = horizon
+    x0, X, U, P = (ca.MX.sym("x0", nmpc.nx), ca.MX.sym("X", nmpc.nx, N), ca.MX.sym("U", nmpc.nu, N),
+                   ca.MX.sym("P", nmpc.np, N + 1))
+    Xs = ca.horzcat(x0, X[:, : N - 1]) if N > 1 else x0
+    outputs = [ca.densify(o) for o in nmpc.stage.map(N)(Xs, U, P[:, :N])]
+    linearise = ca.Function("auv_mpc_profile_linearise", [x0, X, U, P], outputs)
+    library = compiled_library([linearise]) if controller.config.jit else None
+    per_call = float("nan")
+    if library is not None and samples:  # called like the QP data (buffers, no conversion)
+        inputs = [np.zeros(a.shape, order="F") for a in samples[0]]
+        call = BufferCall(library, linearise.name(), inputs,
+                          [np.zeros(o.shape, order="F") for o in outputs])
+        start = time.perf_counter()
+        for sample in samples:
+            for buffer, value in zip(inputs, sample):
+                buffer[...] = value
+            call()
+        per_call = (time.perf_counter() - start) / len(samples)
+    ms = {part: timer.totals.get(part, 0.0) * 1e3 / n for part in ("step", "refs", "params", "qp_data", "qp", "merit")}
+    ms["other"] = ms["step"] - sum(ms[p] for p in ("refs", "params", "qp_data", "qp", "merit"))
+    ms["linearise"] = per_call * 1e3 * timer.calls.get("qp_data", 0) / n
+    ms["qps_per_step"] = timer.calls.get("qp", 0) / n
+    ms["ipm_iterations"] = float(np.mean(iterations)) if iterations else float("nan")
+    return ms
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run and print the table."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -174,11 +268,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--json")
+    parser.add_argument("--profile", action="store_true",
+                        help="instead of the comparison: where one step's time goes (Gauss-Newton routes, 1 episode)")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.steps < 1 or min(args.horizons) < 1:
         print("error: --episodes, --steps and --horizons must be positive", file=sys.stderr)
         return 2
     routes = list(args.routes)
+    if args.profile:
+        routes = [r for r in routes if r.startswith("rti")] or ["rti-hpipm"]
+        parts = ("step", "refs", "params", "qp_data", "linearise", "qp", "merit", "other")
+        print("| task | N | route | " + " | ".join(f"{p} ms" for p in parts) + " | QPs / step | IPM iterations |")
+        print("| --- " * (len(parts) + 5) + "|")
+        for task in args.tasks:
+            for horizon in args.horizons:
+                for route in routes:
+                    ms = profile(task, args.steps, horizon, route, args.seed)
+                    print(f"| {task} | {horizon} | {route} | " + " | ".join(f"{ms[p]:.3f}" for p in parts)
+                          + f" | {ms['qps_per_step']:.2f} | {ms['ipm_iterations']:.1f} |", flush=True)
+        return 0
     if "do-mpc" in routes:
         try:
             import do_mpc  # noqa: F401
