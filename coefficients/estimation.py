@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy import optimize, stats
 
 from coefficients.campaign import (
     PMM_COEFFICIENTS,
@@ -141,16 +141,56 @@ def least_squares(A: np.ndarray, y: np.ndarray, names: Sequence[str], source: st
     return Fit(tuple(names), beta, covariance, r2, float(np.sqrt(np.mean(resid * resid))), n, source)
 
 
+def ar1_reml(X: np.ndarray, y: np.ndarray, max_rho: float = 0.99) -> tuple[float, float]:
+    """AR(1) noise of one time series ``y = X beta + e``, ``e_t = rho e_{t-1} + a_t``: ``(rho, std of a)``.
+
+    Restricted maximum likelihood (REML) over ``rho`` in ``[0, max_rho]``, with ``beta`` and the innovation
+    variance profiled out. The lag-one autocorrelation of least-squares residuals is biased low by about
+    ``(1 + 3 rho) / n`` plus what smooth regressors absorb (0.886 for rho = 0.9 over a 400-sample PMM run), which
+    understates the noise at low frequencies - where a PMM run's signal is - by ``((1 - 0.886) / 0.1)^2 = 1.3``;
+    REML accounts for the regressors (Cheang & Reinsel 2000) and leaves a bias of about ``2 rho / n``.
+    Every ``rho`` costs one small matrix: the Prais-Winsten transform's Gram matrix follows from the lag-0 and
+    lag-1 cross-products of ``[X y]``. Returns ``(0, nan)`` when ``X`` does not have full column rank.
+    """
+    M = np.column_stack([X, y])
+    n, q = X.shape
+    if n <= q + 1:
+        return 0.0, math.nan
+    S0, L = M.T @ M, M[1:].T @ M[:-1]
+    L = L + L.T
+    ends = np.outer(M[0], M[0]) + np.outer(M[-1], M[-1])
+
+    def parts(rho: float) -> tuple[float, float]:
+        G = (1.0 + rho * rho) * S0 - rho * rho * ends - rho * L  # (P M)'(P M), P the Prais-Winsten transform
+        try:
+            chol = np.linalg.cholesky(G[:q, :q])
+        except np.linalg.LinAlgError:
+            return 1e300, math.nan  # finite: the bounded search's parabolic steps stay defined
+        g = np.linalg.solve(chol, G[:q, q])
+        rss = max(float(G[q, q] - g @ g), 1e-30 * float(G[q, q]), 1e-300)  # noise-free data: rounding level
+        logdet = 2.0 * float(np.sum(np.log(np.diag(chol))))
+        return 0.5 * ((n - q) * math.log(rss) - math.log(1.0 - rho * rho) + logdet), rss
+
+    res = optimize.minimize_scalar(lambda r: parts(r)[0], bounds=(0.0, max_rho), method="bounded",
+                                   options={"xatol": 1e-4})
+    rho = float(res.x)
+    _, rss = parts(rho)
+    if not math.isfinite(rss):
+        return 0.0, math.nan
+    return rho, math.sqrt(rss / (n - q))
+
+
 def run_blocks_fit(blocks: Sequence[tuple[np.ndarray, np.ndarray, float, bool]], names: Sequence[str],
                    source: str, error_model: str = "runs") -> Fit:
     """Weighted least squares over blocks of rows, with the error model of a real tank.
 
     Each block is ``(A, y, sigma, is_run)``. Steady-test points (``is_run`` False) are independent with noise
     ``sigma``. A time-series run (``is_run`` True, a PMM run) gets its own offset (a per-run bias: tare drift,
-    a zero error) as a nuisance column, and its noise may be correlated in time (a carriage vibration): after a
-    first pass, each run's residuals give its lag-one autocorrelation ``rho`` and the run is prewhitened as
-    AR(1) (Prais-Winsten, ``x_t - rho x_{t-1}``) and reweighted by its innovation level before the final fit.
-    With white noise ``rho`` is ~0 and this is the plain weighted fit. Covariance: reduced chi-square.
+    a zero error) as a nuisance column, and its noise may be correlated in time (a carriage vibration): each
+    run's AR(1) coefficient ``rho`` and innovation level are estimated by restricted maximum likelihood on the
+    run's own regression (:func:`ar1_reml`), and the run is prewhitened (Prais-Winsten, ``x_t - rho x_{t-1}``)
+    and reweighted by its innovation level before the joint fit. With white noise ``rho`` is ~0 and this is the
+    plain weighted fit. Covariance: reduced chi-square.
     ``error_model="independent"`` treats every row as independent (no offsets, no prewhitening): the model
     before issue 14, kept for comparison.
     """
@@ -184,19 +224,12 @@ def run_blocks_fit(blocks: Sequence[tuple[np.ndarray, np.ndarray, float, bool]],
             ss.append(np.full(len(y), sig.get(i, sigma)))
         return np.vstack(As), np.concatenate(ys), np.concatenate(ss)
 
-    A, y, sigma = stack({}, {})
-    first = least_squares(A, y, tuple(names) + tuple(f"offset {i}" for i in runs), source, sigma)
     rhos, sig = {}, {}
     for i in runs:
         Ab, yb, s0, _ = blocks[i]
-        full = np.zeros((len(yb), width))
-        full[:, :p] = Ab
-        full[:, offset_col[i]] = 1.0
-        e = yb - full @ first.values
-        rho = float(np.clip((e[1:] @ e[:-1]) / max(float(e @ e), 1e-300), 0.0, 0.99))
+        rho, innovation = ar1_reml(np.column_stack([Ab, np.ones(len(yb))]), yb)
         rhos[i] = rho
-        innov = e[1:] - rho * e[:-1]
-        sig[i] = _floor(float(np.sqrt(np.mean(innov * innov))), yb) if len(innov) else s0
+        sig[i] = _floor(innovation, yb) if math.isfinite(innovation) else s0
     A, y, sigma = stack(rhos, sig)
     fit = least_squares(A, y, tuple(names) + tuple(f"offset {i}" for i in runs), source, sigma)
     # report the coefficients only, with the R^2 and residual RMS of the untransformed data
