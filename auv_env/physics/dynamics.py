@@ -390,20 +390,27 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     """:func:`_rk4_rows`, working only on the rows still stepping.
 
     Sub-step counts are skewed (a few stiff vehicles need several times the median), so rows that have taken their
-    count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's. A ``flow`` must offer
-    ``values`` (its per-vehicle numbers) and ``with_values(values)`` (the same flow for other numbers: a subset of
-    the rows, or one vehicle's floats); the last few stiff vehicles finish on floats.
+    count leave the working arrays; each remaining row's arithmetic is still the scalar RK4's. The rows are sorted
+    by count, so the finished ones are always the first few: dropping them is a slice (views, no copies). A ``flow``
+    must offer ``values`` (its per-vehicle numbers) and ``with_values(values)`` (the same flow for other numbers:
+    a block of rows of them, or one vehicle's floats); the last few stiff vehicles finish on floats.
     """
     n = len(counts)
     out = [np.array(np.broadcast_to(c, (n,)), dtype=float) for c in state]
-    idx = np.flatnonzero(counts > 0)
-    # Every per-vehicle input in one table of rows, so that dropping the finished vehicles is one fancy index.
+    order = np.argsort(counts, kind="stable")
+    idx = order[counts[order] > 0]
+    left = counts[idx]
+    # finished[k]: how many rows have taken their count after k sub-steps (rows sorted by count)
+    finished = np.searchsorted(left, np.arange(int(left[-1]) + 1), side="right").tolist()
+    # Every per-vehicle input in one table of rows, so that dropping the finished vehicles is one slice.
     water = (None if current is None else tuple(current)) if flow is None else tuple(flow.values)
     leaves = [*tau, *p, disturbance, time, *(water or ())]
     per_row = [isinstance(v, np.ndarray) and v.ndim == 1 and v.shape[0] == n for v in leaves]
-    table = np.array([v for v, r in zip(leaves, per_row) if r], dtype=float).reshape(-1, n)[:, idx]
-
+    table = np.array([v for v, r in zip(leaves, per_row) if r], dtype=float).reshape(-1, n)
+    table = np.ascontiguousarray(table[:, idx])  # fancy indexing returns it column-major: rows must be contiguous
     shared = [float(v) if not r else None for v, r in zip(leaves, per_row)]  # the float tail's values
+    # the flow's values as one block of the table (views of its rows) when they are all per-vehicle
+    block = sum(per_row[:18]) if flow is not None and all(per_row[18:]) else None
 
     def unpack(rows: Any, floats: bool = False) -> tuple[Any, ...]:
         """(tau, parameters, disturbance, time, current or flow) from the table's rows (arrays, or one row's floats)."""
@@ -413,28 +420,37 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         if water is None:
             w = None
         elif flow is not None:
-            w = flow.with_values(w)
+            w = flow.with_values(rows[block:] if block is not None and not floats else w)
         return vals[0:3], ModelParameters(*vals[3:16]), vals[16], vals[17], w
 
     st = [c[idx] for c in out]
     t_in, p_in, d_in, time_in, w_in = unpack(table)
-    left = counts[idx]
     h = dt / left
-    size = len(idx)
-    done_steps = 0
-    while size:
-        if size <= _SCALAR_TAIL:  # a few stiff vehicles left: floats beat tiny arrays
+    done_steps = removed = 0
+    while True:
+        k = finished[done_steps] - removed  # rows that have taken their count: the first k
+        if k:
+            rows = idx[:k]
+            for arr, comp in zip(out, st):
+                arr[rows] = comp[:k]
+            removed += k
+            st = [c[k:] for c in st]
+            table = table[:, k:]
+            idx, left, h = idx[k:], left[k:], h[k:]
+            if not len(idx):
+                break
+            t_in, p_in, d_in, time_in, w_in = unpack(table)
+        if len(idx) <= _SCALAR_TAIL:  # a few stiff vehicles left: floats beat tiny arrays
             from auv_env.ops import FLOAT_OPS
 
-            rows_state = np.array(st).T.tolist()
-            for j, (row, values, s_j) in enumerate(zip(idx.tolist(), table.T.tolist(), rows_state)):
+            uniform = flow is None or hasattr(flow, "at")
+            for j, (row, values, s_j) in enumerate(zip(idx.tolist(), table.T.tolist(), np.array(st).T.tolist())):
                 remaining = int(left[j]) - done_steps
                 h_j = float(h[j])
                 t_j, p_j, d_j, time_j, w_j = unpack(values, True)
-                comps = rk4_components(FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j, abs, remaining,
-                                       time_j + done_steps * h_j) if flow is None or hasattr(flow, "at") else \
-                    rk4_flow_components(FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j,
-                                        time_j + done_steps * h_j, abs, remaining)
+                args = (FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j)
+                comps = (rk4_components(*args, abs, remaining, time_j + done_steps * h_j) if uniform else
+                         rk4_flow_components(*args, time_j + done_steps * h_j, abs, remaining))
                 for arr, comp in zip(out, comps):
                     arr[row] = comp
             break
@@ -443,17 +459,6 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         else:
             st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, w_in, time_in + done_steps * h, ops.abs, 1))
         done_steps += 1
-        finished = left <= done_steps
-        if finished.any():
-            rows = idx[finished]
-            for arr, comp in zip(out, st):
-                arr[rows] = comp[finished]
-            keep = np.flatnonzero(~finished)
-            st = [c[keep] for c in st]
-            table = table[:, keep]
-            t_in, p_in, d_in, time_in, w_in = unpack(table)
-            idx, left, h = idx[keep], left[keep], h[keep]
-            size = len(idx)
     return tuple(out)
 
 

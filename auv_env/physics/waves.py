@@ -224,10 +224,6 @@ class WaveFlow:
         h = self.water_depth
         if h is not None:
             depth = ops.minimum(depth, h)
-        if getattr(ops, "batched", False):
-            vh, vd, ah, ad = self._sums_batched(t, along, along_rate if moving else None, depth,
-                                                zdot if moving else None)
-            return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
         vh = vd = ah = ad = 0.0
         for i in range(self.components):
             a, w, k, p = st[1 + 4 * i: 5 + 4 * i]
@@ -252,74 +248,59 @@ class WaveFlow:
                 ad = ad + aw * w * s_z * c
         return (vh * cb, vh * sb, vd, ah * cb, ah * sb, ad)
 
-    def _sums_batched(self, t: Any, along: Any, along_rate: Any, depth: Any, zdot: Any) -> tuple[Any, ...]:
-        """The component sums of :meth:`flow` on arrays: every component at once, as (components, vehicles) arrays.
-
-        The same operations per element as the loop over components, and sums accumulated in the same order
-        (``np.add.accumulate``), so the result equals the loop's bit for bit.
-        """
-        st = self.state
-        a, w, k, p = (np.array(st[1 + j::4], dtype=float).reshape(self.components, -1) for j in range(4))
-        theta = k * along - w * t + p
-        decay = np.exp(-k * depth)
-        h = self.water_depth
-        if h is None:
-            c_z = s_z = decay
-        else:
-            image = np.exp(-k * (2.0 * h - depth))
-            norm = 1.0 - np.exp(-2.0 * k * h)
-            c_z, s_z = (decay + image) / norm, (decay - image) / norm
-        c, s = np.cos(theta), np.sin(theta)
-        aw = a * w
-        terms = [aw * c_z * c, -(aw * s_z * s)]
-        if along_rate is not None:
-            theta_rate = k * along_rate - w
-            terms += [aw * (-k * zdot * s_z * c - c_z * s * theta_rate),
-                      -(aw * (-k * zdot * c_z * s + s_z * c * theta_rate))]
-        else:
-            terms += [aw * w * c_z * s, aw * w * s_z * c]
-        return tuple(np.add.accumulate(term, axis=0)[-1] for term in terms)
-
-
 class StepFlow:
     """A flow over one control step ``[t0, t0 + dt]``: the cubic Hermite interpolant in time of its ends.
 
     ``start``/``end`` are ``(v_n, v_e, v_d, a_n, a_e, a_d)`` of a flow at the step's start and end (velocity and
     rate of change along the vehicle's path); the interpolant is uniform in space, so integrators evaluate it by
     time alone (:meth:`at`). Its power-basis coefficients are formed once, so each RK4 stage costs a few
-    multiply-adds.
+    multiply-adds; on a batch each coefficient is one ``(3, N)`` array (the three axes), so a stage is a handful of
+    array operations whatever the axes.
     """
 
     __slots__ = ("coefficients", "t0")
 
     def __init__(self, start: tuple[Any, ...], end: tuple[Any, ...], t0: Any, dt: float) -> None:
         self.t0 = t0
-        coefficients = []
+        axes = []
         for i in range(3):  # v(s) = v0 + a0 s + c2 s^2 + c3 s^3 with v(dt) = v1, v'(dt) = a1
             v0, a0, v1, a1 = start[i], start[i + 3], end[i], end[i + 3]
             jump = (v1 - v0) / dt
             c2 = (3.0 * jump - 2.0 * a0 - a1) / dt
             c3 = (a0 + a1 - 2.0 * jump) / (dt * dt)
-            coefficients.append((v0, a0, c2, c3, 2.0 * c2))  # 2 c2 is exact: the rate's coefficient
+            axes.append((v0, a0, c2, c3, 2.0 * c2))  # 2 c2 is exact: the rate's coefficient
+        # coefficient-major: (v0, a0, c2, c3, 2 c2), each the three axes
+        coefficients = [tuple(axis[j] for axis in axes) for j in range(5)]
+        if any(isinstance(c, np.ndarray) and c.ndim for group in coefficients for c in group):
+            coefficients = [np.array(np.broadcast_arrays(*group), dtype=float) for group in coefficients]
         self.coefficients = tuple(coefficients)
 
     @property
     def values(self) -> tuple[Any, ...]:
         """Its per-vehicle numbers (floats or arrays), for integrators that drop the vehicles that have finished."""
-        return (self.t0, *(c for axis in self.coefficients for c in axis))
+        return (self.t0, *(c for group in self.coefficients for c in group))
 
-    def with_values(self, values: Sequence[Any]) -> StepFlow:
-        """The same kind of flow with other :attr:`values` (a subset of the vehicles, or one vehicle's floats)."""
+    def with_values(self, values: Any) -> StepFlow:
+        """The same kind of flow with other :attr:`values` (a subset of the vehicles, or one vehicle's floats).
+
+        ``values``: a sequence like :attr:`values`, or a ``(16, M)`` array of them (its rows stay views).
+        """
         out = StepFlow.__new__(StepFlow)
         out.t0 = values[0]
-        out.coefficients = (tuple(values[1:6]), tuple(values[6:11]), tuple(values[11:16]))
+        out.coefficients = tuple(values[1 + 3 * j: 4 + 3 * j] if isinstance(values, np.ndarray)
+                                 else tuple(values[1 + 3 * j: 4 + 3 * j]) for j in range(5))
         return out
 
     def at(self, ops: Any, t: Any) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
         """Interpolated velocity ``(v_n, v_e, v_d)`` at ``t`` and its time derivative (the flow is uniform in space)."""
         s = t - self.t0
-        (n0, n1, n2, n3, n2x2), (e0, e1, e2, e3, e2x2), (d0, d1, d2, d3, d2x2) = self.coefficients
+        c0, c1, c2, c3, c2x2 = self.coefficients
         s3 = 3.0 * s
+        if isinstance(c0, np.ndarray):  # (3, N): all axes at once
+            velocity = c0 + s * (c1 + s * (c2 + s * c3))
+            rate = c1 + s * (c2x2 + s3 * c3)
+            return (velocity[0], velocity[1], velocity[2]), (rate[0], rate[1], rate[2])
+        (n0, e0, d0), (n1, e1, d1), (n2, e2, d2), (n3, e3, d3), (n2x2, e2x2, d2x2) = c0, c1, c2, c3, c2x2
         velocity = (n0 + s * (n1 + s * (n2 + s * n3)), e0 + s * (e1 + s * (e2 + s * e3)),
                     d0 + s * (d1 + s * (d2 + s * d3)))
         return velocity, (n1 + s * (n2x2 + s3 * n3), e1 + s * (e2x2 + s3 * e3), d1 + s * (d2x2 + s3 * d3))
