@@ -30,7 +30,9 @@ Solver routes (``solver=``):
   the shifted previous trajectory (``rti_iterations`` QPs per control step; a step that raises the l1 merit is
   halved, down to :data:`RTI_MIN_STEP`: undamped full steps can oscillate between two plans; a full ``gn`` solve at
   an episode's first step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves
-  the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point; a dense
+  the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point, called
+  directly on blocks the compiled stage function writes in place (:class:`HpipmOcp`, :class:`BufferCall`;
+  ``"hpipm-casadi"``: through CasADi's conic interface, the fallback where the library is missing); a dense
   solver (``"daqp"``, ``"qpoases"``, ...) gets the QP condensed into the N x 3 controls, and the states follow from
   the exact rollout (single shooting);
 * ``"gn"``: the same iterated to convergence;
@@ -77,7 +79,8 @@ from coefficients.schema import HYDRODYNAMIC_NAMES
 
 log = logging.getLogger(__name__)
 SOLVERS = ("rti", "gn", "ipopt")
-#: QP solvers of the Gauss-Newton routes: ``hpipm`` gets the sparse OCP-structured QP, the others the condensed one.
+#: QP solvers of the Gauss-Newton routes: ``hpipm`` gets the sparse OCP-structured QP (HPIPM called directly,
+#: :class:`HpipmOcp`; ``hpipm-casadi``: the same QP through CasADi's conic interface), the others the condensed one.
 QP_SOLVERS = ("hpipm", "hpipm-casadi", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
 #: Weights the MPC adds to every task's cost: control effort, control rate (per step) and the terminal factor.
 GENERIC_WEIGHTS = {"effort": 0.5, "rate": 2.0, "terminal": 5.0}

@@ -194,7 +194,8 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
     ``qp_data`` (one compiled call: stage linearisation - exact step and Jacobians, mapped over the horizon - and
     the QP blocks; ``linearise`` times the mapped stage function alone, compiled alike, on the same inputs, as a
     share of it); ``qp`` (the QP solver); ``merit`` (the RTI's step check); ``other``: the rest of the step (Python
-    bookkeeping: warm start, shift, fallbacks, conversions). Also the mean QPs and IPM iterations per step.
+    bookkeeping: warm start, shift, fallbacks, conversions). Also the mean QPs per step and IPM iterations per QP.
+    The episode's first step (a converged cold solve) is left out.
     """
     import casadi as ca
 
@@ -232,6 +233,11 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
         action, _ = controller.predict(obs, episode_start=np.array([n == 0]))
         obs, _, terminated, truncated, _ = env.step(action)
         done, n = terminated or truncated, n + 1
+        if n == 1:  # the episode's first step is a converged cold solve: not an RTI step
+            timer.totals.clear()
+            timer.calls.clear()
+            iterations.clear()
+    n -= 1
     N = horizon
     x0, X, U, P = (ca.MX.sym("x0", nmpc.nx), ca.MX.sym("X", nmpc.nx, N), ca.MX.sym("U", nmpc.nu, N),
                    ca.MX.sym("P", nmpc.np, N + 1))

@@ -285,3 +285,19 @@ def test_direct_hpipm_options_are_checked():
         MPCController(env, horizon=5, solver_options={"hpipm": {"bogus": 1}})
     with pytest.raises(ValueError, match="hpipm mode"):
         MPCController(env, horizon=5, solver_options={"hpipm": {"mode": "fast"}})
+
+
+def test_without_the_hpipm_library_casadis_interface_solves(monkeypatch):
+    """Where CasADi's libhpipm.so cannot be called directly, qp_solver='hpipm' falls back to CasADi's conic
+    interface to the same solver (same first control within the QP tolerances)."""
+    from agents.mpc import HpipmOcp
+
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    direct = MPCController(env, horizon=5, solver="gn")
+    monkeypatch.setattr(HpipmOcp, "_lib", False)
+    fallback = MPCController(env, horizon=5, solver="gn")
+    assert hasattr(direct.nmpc, "hpipm") and not hasattr(fallback.nmpc, "hpipm")
+    obs, _ = env.reset(seed=1)
+    a_direct, _ = direct.predict(obs, episode_start=np.array([True]))
+    a_fallback, _ = fallback.predict(obs, episode_start=np.array([True]))
+    np.testing.assert_allclose(a_direct, a_fallback, atol=1e-3 * np.abs(a_fallback).max())
