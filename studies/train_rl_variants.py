@@ -5,6 +5,7 @@
     python studies/train_rl_variants.py --variants ppo_nominal,sac --envs StationKeeping --seeds 0,1
     python studies/train_rl_variants.py --resume               # continue interrupted runs; finished ones are skipped
     python studies/train_rl_variants.py --print-study          # the study's controller and compare entries (YAML)
+    python studies/train_rl_variants.py --summary --envs StationKeeping   # success per seed, steps/time to 90 %
     python studies/train_rl_variants.py --backend ray --ray-address auto   # one Ray task per run, on a cluster
 
 Run folders: ``<root>/<variant>/<env>/seed<k>`` (root ``runs/mpc_vs_rl`` under the repository; the study file names
@@ -130,6 +131,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--baselines", default="none", help="train.py --baselines (default none: the study compares)")
     p.add_argument("--print-study", action="store_true", help="print the study file's controller and compare "
                    "entries for these runs (YAML) and exit")
+    p.add_argument("--summary", action="store_true", help="print the training results of these runs (Markdown: "
+                   "evaluation success per seed, steps and learning time to the first evaluation at >= 90 %%, the "
+                   "spread across seeds) and exit")
     return p
 
 
@@ -311,6 +315,72 @@ def study_entries(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple
     return "\n".join(lines)
 
 
+# -- results --------------------------------------------------------------------------------------------------
+SOLVED = 0.9  # the issue's bar: an evaluation success rate of at least 90 %
+
+
+def run_result(folder: Path) -> dict[str, Any] | None:
+    """One run's training record: status, steps, learning time and its evaluation history (None if not started).
+
+    ``to_solved`` is the first evaluation step with success >= 90 % (None if never); its learning time is the
+    run's ``learn_seconds`` scaled by that step's share of the steps (evaluations included, as they ran).
+    """
+    import numpy as np
+
+    meta = _read_meta(folder)
+    if meta is None:
+        return None
+    result: dict[str, Any] = {"status": meta.get("status"), "steps": int(meta.get("timesteps") or 0),
+                              "learn_seconds": meta.get("learn_seconds"), "evaluations": 0, "final": None,
+                              "best": None, "to_solved": None, "seconds_to_solved": None}
+    try:
+        with np.load(folder / "evaluations.npz") as data:
+            steps, successes = data["timesteps"], data["successes"].mean(axis=1)
+    except (OSError, KeyError, ValueError):
+        return result
+    if len(steps):
+        result.update(evaluations=len(steps), final=float(successes[-1]), best=float(successes.max()))
+        solved = np.flatnonzero(successes >= SOLVED)
+        if len(solved):
+            result["to_solved"] = int(steps[solved[0]])
+            if result["learn_seconds"] and result["steps"]:
+                result["seconds_to_solved"] = result["learn_seconds"] * result["to_solved"] / result["steps"]
+    return result
+
+
+def summary(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple[int, ...], root: Path) -> str:
+    """Markdown: one row per (variant, task) with the evaluation success of every seed and the spread."""
+    import statistics
+
+    def pct(x: float | None) -> str:
+        return "-" if x is None else f"{100 * x:.0f} %"
+
+    lines = ["| variant | env | seeds trained | final evaluation success per seed | median (min-max) | "
+             "seeds at >= 90 % | steps to 90 % (median) | learning time to 90 % (median) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for variant in variants:
+        for env_id in envs:
+            results = {seed: run_result(run_folder(root, variant, env_id, seed)) for seed in seeds}
+            done = {k: r for k, r in results.items() if r is not None and r["final"] is not None}
+            if not done:
+                continue
+            finals = [r["final"] for r in done.values()]
+            solved = [r for r in done.values() if r["to_solved"] is not None]
+            budget = sorted({r["steps"] for r in done.values()})
+            per_seed = ", ".join(f"s{k} {pct(r['final'])}" + ("" if r["status"] in FINISHED else f" ({r['status']})")
+                                 for k, r in done.items())
+            to_steps = statistics.median(r["to_solved"] for r in solved) if solved else None
+            timed = [r["seconds_to_solved"] for r in solved if r["seconds_to_solved"] is not None]
+            lines.append(
+                f"| {variant} | {env_name(env_id)} | {len(done)} ({'/'.join(f'{b:,}' for b in budget)} steps) | "
+                f"{per_seed} | {pct(statistics.median(finals))} ({pct(min(finals))}-{pct(max(finals))}) | "
+                f"{len(solved)}/{len(done)} | {'-' if to_steps is None else f'{to_steps:,.0f}'} | "
+                f"{'-' if not timed else f'{statistics.median(timed):.0f} s'} |")
+    if len(lines) == 2:
+        return "no trained runs among these (variants, envs, seeds)"
+    return "\n".join(lines)
+
+
 # -- running --------------------------------------------------------------------------------------------------
 def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     """Run the planned train.py processes, ``jobs`` at a time; returns the exit status."""
@@ -431,6 +501,9 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(f"--root {root}: exists and is not a folder")
         if args.print_study:
             print(study_entries(variants, envs, seeds, root, REPO / "studies"))
+            return 0
+        if args.summary:
+            print(summary(variants, envs, seeds, root))
             return 0
         passthrough = ("--baselines", baselines or "none")
         if eval_episodes is not None:

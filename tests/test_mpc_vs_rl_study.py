@@ -245,3 +245,28 @@ def test_ray_backend_runs_each_command_as_a_task(tmp_path, capsys, monkeypatch):
         assert script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v1", seed).is_dir()
         log = (tmp_path / "logs" / f"sac_Waypoint-v1_seed{seed}.log").read_text()
         assert f"--seed {seed}" in log and f"trained {seed}" in log
+
+
+def test_summary_reports_success_per_seed_and_steps_to_90_percent(tmp_path, capsys):
+    import numpy as np
+
+    env_id = "auv_env/StationKeeping-v2"
+    histories = {0: [0.0, 0.5, 0.9, 1.0], 1: [0.0, 0.2, 0.4, 0.6]}
+    for seed, success in histories.items():
+        folder = script.run_folder(tmp_path, "ppo_nominal", env_id, seed)
+        folder.mkdir(parents=True)
+        (folder / "meta.json").write_text(json.dumps({"status": "complete", "timesteps": 400_000,
+                                                      "learn_seconds": 200.0}))
+        np.savez(folder / "evaluations.npz", timesteps=np.array([100_000, 200_000, 300_000, 400_000]),
+                 successes=np.repeat(np.array(success)[:, None], 2, axis=1),
+                 results=np.zeros((4, 2)))
+    first = script.run_result(script.run_folder(tmp_path, "ppo_nominal", env_id, 0))
+    assert first["to_solved"] == 300_000 and first["seconds_to_solved"] == pytest.approx(150.0)
+    assert first["final"] == 1.0 and first["best"] == 1.0
+    assert script.run_result(script.run_folder(tmp_path, "ppo_nominal", env_id, 1))["to_solved"] is None
+    assert script.run_result(script.run_folder(tmp_path, "ppo_nominal", env_id, 2)) is None
+    assert script.main(["--summary", "--variants", "ppo_nominal", "--envs", "StationKeeping", "--root",
+                        str(tmp_path)]) == 0
+    row = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ppo_nominal")]
+    assert row == ["| ppo_nominal | StationKeeping-v2 | 2 (400,000 steps) | s0 100 %, s1 60 % | 80 % (60 %-100 %) | "
+                   "1/2 | 300,000 | 150 s |"]
