@@ -401,9 +401,14 @@ class Simulation:
         c, sn = ops.cos(state[3]), ops.sin(state[3])
         xdot, ydot, zdot = state[4] * c - state[5] * sn, state[4] * sn + state[5] * c, state[6]
         dt = self.dt
-        start = flow.flow(ops, t, state[0], state[1], state[2], xdot, ydot, zdot)
-        end = flow.flow(ops, t + dt, state[0] + dt * xdot, state[1] + dt * ydot, state[2] + dt * zdot, xdot, ydot,
-                        zdot)
+        ends = ((t, t + dt), (state[0], state[0] + dt * xdot), (state[1], state[1] + dt * ydot),
+                (state[2], state[2] + dt * zdot))
+        if ops.batched:  # both ends in one evaluation on (2, N) arrays (the wave sum is a loop of array operations)
+            both = flow.flow(ops, *(np.stack(np.broadcast_arrays(*pair)) for pair in ends), xdot, ydot, zdot)
+            both = [c if np.ndim(c) == 2 else np.broadcast_to(c, (2, *np.shape(c))) for c in both]
+            return StepFlow(tuple(c[0] for c in both), tuple(c[1] for c in both), t, dt)
+        start = flow.flow(ops, *(pair[0] for pair in ends), xdot, ydot, zdot)
+        end = flow.flow(ops, *(pair[1] for pair in ends), xdot, ydot, zdot)
         return StepFlow(tuple(start), tuple(end), t, dt)
 
     def step(self, ops: Any, sim: SimState, params: dynamics.ModelParameters, ref: Mapping[str, Any],

@@ -178,7 +178,8 @@ def derivative_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: Model
 
 
 def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
-                   current: Any, absf: Callable[[Any], Any], substeps: int = 1, time: Any = 0.0) -> tuple[Any, ...]:
+                   current: Any, absf: Callable[[Any], Any], substeps: int = 1, time: Any = 0.0,
+                   carry: list[Any] | None = None) -> tuple[Any, ...]:
     """Fixed-step RK4 on component sequences, ``substeps`` steps of ``dt / substeps``.
 
     Generic over the backend (only arithmetic on components). Inputs are held constant over the step.
@@ -186,8 +187,10 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
 
     ``current``: None, a uniform steady current ``(V_N, V_E, V_D)``, or a flow uniform in space that varies in time
     (an object with ``at(ops, t) -> ((v_n, v_e, v_d), (a_n, a_e, a_d))``, e.g. :class:`auv_env.physics.waves.StepFlow`;
-    ``time`` is then the time at the start of the step): it is evaluated at the three distinct stage times of each
-    sub-step and its acceleration enters as in :func:`_flow_derivative`.
+    ``time`` is then the time at the start of the step): it is evaluated at the two new stage times of each sub-step
+    (its middle, shared by k2 and k3, and its end, which the next sub-step's k1 takes over; sub-step times accumulate,
+    ``t + h + h ...``) and its acceleration enters as in :func:`_flow_derivative`. ``carry``: a one-item list with the
+    flow at ``time`` from the caller's previous sub-step (or None); it is left holding the flow at the step's end.
     """
     f = _equations_of_motion
     h = dt / substeps
@@ -197,12 +200,15 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
     at = getattr(current, "at", None)
     c1 = c2 = c4 = current
     a1 = a2 = a4 = None
-    for i in range(substeps):
-        if at is not None:  # k2 and k3 share their time, hence the flow
-            t0 = time + i * h
-            c1, a1 = at(ops, t0)
+    if at is not None:
+        t0 = time
+        c4, a4 = at(ops, t0) if carry is None or carry[0] is None else carry[0]
+    for _ in range(substeps):
+        if at is not None:
+            c1, a1 = c4, a4
             c2, a2 = at(ops, t0 + half)
-            c4, a4 = at(ops, t0 + h)
+            t0 = t0 + h
+            c4, a4 = at(ops, t0)
         k1 = f(ops, psi, u, v, w, r, t, p, d, c1, absf, a1)
         k2 = f(ops, psi + half * k1[3], u + half * k1[4], v + half * k1[5], w + half * k1[6], r + half * k1[7],
                t, p, d, c2, absf, a2)
@@ -218,6 +224,8 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
         v = v + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5])
         w = w + sixth * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6])
         r = r + sixth * (k1[7] + 2.0 * (k2[7] + k3[7]) + k4[7])
+    if carry is not None and at is not None:
+        carry[0] = (c4, a4)
     return (x, y, z, psi, u, v, w, r)
 
 
@@ -427,6 +435,9 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     t_in, p_in, d_in, time_in, w_in = unpack(table)
     h = dt / left
     done_steps = removed = 0
+    uniform = flow is None or hasattr(flow, "at")
+    clock = time_in  # uniform flows: each row's sub-step time, accumulated as rk4_components does
+    carry: list[Any] = [None]  # and the flow at it, from the previous sub-step
     while True:
         k = finished[done_steps] - removed  # rows that have taken their count: the first k
         if k:
@@ -440,22 +451,27 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
             if not len(idx):
                 break
             t_in, p_in, d_in, time_in, w_in = unpack(table)
+            if flow is not None and uniform:
+                clock = clock[k:]
+                carry[0] = tuple(tuple(c[k:] for c in group) for group in carry[0])
         if len(idx) <= _SCALAR_TAIL:  # a few stiff vehicles left: floats beat tiny arrays
             from auv_env.ops import FLOAT_OPS
 
-            uniform = flow is None or hasattr(flow, "at")
+            clocks = np.broadcast_to(clock, idx.shape).tolist() if flow is not None and uniform else None
             for j, (row, values, s_j) in enumerate(zip(idx.tolist(), table.T.tolist(), np.array(st).T.tolist())):
                 remaining = int(left[j]) - done_steps
                 h_j = float(h[j])
                 t_j, p_j, d_j, time_j, w_j = unpack(values, True)
                 args = (FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j)
-                comps = (rk4_components(*args, abs, remaining, time_j + done_steps * h_j) if uniform else
-                         rk4_flow_components(*args, time_j + done_steps * h_j, abs, remaining))
+                comps = (rk4_components(*args, abs, remaining, time_j if clocks is None else clocks[j]) if uniform
+                         else rk4_flow_components(*args, time_j + done_steps * h_j, abs, remaining))
                 for arr, comp in zip(out, comps):
                     arr[row] = comp
             break
-        if flow is None:  # one sub-step, per-row h
-            st = list(rk4_components(ops, st, t_in, p_in, h, d_in, w_in, ops.abs, 1))
+        if uniform:  # one sub-step, per-row h
+            st = list(rk4_components(ops, st, t_in, p_in, h, d_in, w_in, ops.abs, 1, clock, carry))
+            if flow is not None:
+                clock = clock + h
         else:
             st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, w_in, time_in + done_steps * h, ops.abs, 1))
         done_steps += 1
