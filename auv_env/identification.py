@@ -73,6 +73,8 @@ DEFAULT_SIGMA = {"z": 0.1, "psi": math.radians(3.0), "u": 0.04, "v": 0.04, "w": 
 MIN_SAMPLES = 10
 #: Relative standard error above which a coefficient counts as not determined by the log.
 MAX_RELATIVE_STD = 0.1
+#: Iterations over which output error's Gauss-Newton judges that its cost has stalled (``stall_tol``).
+STALL_WINDOW = 5
 
 
 class LogError(CoefficientError):
@@ -226,21 +228,62 @@ class Identification:
         return {n: n not in bad for n in self.values}
 
 
+#: Eigenvalue of the correlation-scaled information, relative to its largest, below which a direction counts as
+#: not determined at all (double precision cannot invert it meaningfully).
+NULL_EIGENVALUE = 1e-12
+
+
+def covariance_from_information(information: np.ndarray, what: str = "identify") -> np.ndarray:
+    """The inverse of an information matrix ``J^T W J``, with infinite variance where the data determine nothing.
+
+    A plain (pseudo-)inverse would give an unexcited coefficient zero variance - "perfectly determined". Here a
+    parameter with no information, or with a share above 1 % of its unit vector in the null space of the
+    correlation-scaled information (eigenvalues below :data:`NULL_EIGENVALUE` of the largest), gets variance
+    ``inf`` (and zero covariances); the others get the inverse of their own block.
+
+    Raises:
+        CoefficientError: the information is not finite (``what`` names the caller).
+    """
+    F = 0.5 * (information + information.T)
+    if not np.all(np.isfinite(F)):
+        raise CoefficientError(f"{what}: the information matrix of the fit is not finite (the model's prediction "
+                               "overflows on this log); check the log's units and inputs")
+    p = len(F)
+    d = np.sqrt(np.maximum(np.diag(F), 0.0))
+    live = d > 1e-150 * max(float(d.max()), 1e-300)
+    if live.any():
+        idx = np.flatnonzero(live)
+        w, V = np.linalg.eigh(F[np.ix_(idx, idx)] / np.outer(d[idx], d[idx]))
+        null = w <= NULL_EIGENVALUE * max(float(w.max()), 1e-300)
+        live[idx[np.sum(V[:, null] ** 2, axis=1) > 0.01]] = False
+    cov = np.zeros((p, p))
+    cov[np.diag_indices(p)] = np.inf
+    idx = np.flatnonzero(live)
+    if len(idx):
+        Fs = F[np.ix_(idx, idx)] / np.outer(d[idx], d[idx])
+        cov[np.ix_(idx, idx)] = np.linalg.pinv(Fs, hermitian=True) / np.outer(d[idx], d[idx])
+    return cov
+
+
 def _identifiability(values: np.ndarray, cov: np.ndarray) -> Identifiability:
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    try:
-        fisher = np.linalg.inv(cov)
-    except np.linalg.LinAlgError:
-        fisher = np.linalg.pinv(cov)
-    d = np.sqrt(np.maximum(np.diag(fisher), 1e-300))
-    cond = float(np.linalg.cond(fisher / np.outer(d, d)))
+    ok = np.isfinite(std)
+    fisher = np.zeros_like(cov)  # no information where the variance is infinite
+    if ok.any():
+        fisher[np.ix_(ok, ok)] = np.linalg.pinv(cov[np.ix_(ok, ok)], hermitian=True)
+    if ok.all():
+        d = np.sqrt(np.maximum(np.diag(fisher), 1e-300))
+        cond = float(np.linalg.cond(fisher / np.outer(d, d)))
+    else:
+        cond = math.inf
     rel = {n: float(s / max(abs(v), 1e-12)) for n, v, s in zip(HYDRODYNAMIC_NAMES, values, std)}
     return Identifiability(fisher, cond, rel)
 
 
 def _result(method: str, beta: np.ndarray, cov: np.ndarray, fit: dict[str, float], samples: int,
             extra: dict[str, Any] | None = None) -> Identification:
-    cov = 0.5 * (cov + cov.T)
+    with np.errstate(invalid="ignore"):  # inf variances of undetermined coefficients stay inf
+        cov = np.where(np.isfinite(cov), 0.5 * (cov + cov.T), cov)
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
     return Identification(method, dict(zip(HYDRODYNAMIC_NAMES, map(float, beta))),
                           dict(zip(HYDRODYNAMIC_NAMES, map(float, std))), cov, _identifiability(beta, cov), fit,
@@ -348,7 +391,7 @@ def equation_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet) -> Id
     beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
     res_w = yw - Aw @ beta
     dof = len(yw) - A.shape[1]
-    cov = np.linalg.pinv(Aw.T @ Aw) * float(res_w @ res_w) / dof
+    cov = covariance_from_information(Aw.T @ Aw, "identify (equation error)") * float(res_w @ res_w) / dof
     r2 = {}
     for name, (Ab, yb) in blocks.items():
         res = yb - Ab @ beta
@@ -419,7 +462,7 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                  segment_duration: float = 3.0, disturbance: str | None = "ramp", current: bool = False,
                  sigma: Mapping[str, float] | None = None, max_substep: float = 0.05, passes: int = 2,
                  smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100,
-                 jit: bool | None = None) -> Identification:
+                 stall_tol: float = 0.05, jit: bool | None = None) -> Identification:
     """Output-error identification by multiple shooting over segments (module docstring).
 
     Args:
@@ -439,12 +482,19 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             the block-arrow structure - segment unknowns eliminated by a Schur complement) or ``"ipopt"`` (the
             same problem handed to IPOPT with the exact Hessian: the reference, several times slower).
         max_iter: Iteration limit per pass.
+        stall_tol: Gauss-Newton stops (status ``"cost stalled"``) when :data:`STALL_WINDOW` iterations together
+            lower the cost (half the chi-square) by less than ``stall_tol`` reduced chi-square units - on a poorly
+            excited log's flat valley, where the estimate moves by a fraction of a standard error per step -
+            besides converging (status ``"converged"``: no decrease from a Gauss-Newton step) and the iteration
+            limit (``"iteration limit"``). 0 disables it.
         jit: Compile the step and its Jacobian to C (CasADi's JIT with gcc; ~20 s once per process, then ~6x
             faster). Default: for logs of more than 1500 samples, when a compiler exists.
 
     Returns:
         The estimate with its Gauss-Newton covariance (scaled by the reduced chi-square);
-        ``extra`` holds ``sway_disturbance`` (per segment), ``current``, ``sigma`` (per channel) and solver stats.
+        ``extra`` holds ``sway_disturbance`` (per segment), ``current``, ``sigma`` (per channel) and ``passes``
+        (per pass: how it stopped - ``status`` - its ``iterations`` and final ``cost``). A coefficient the log
+        does not determine at all has an infinite standard error (:func:`covariance_from_information`).
     """
     import casadi as ca
 
@@ -455,6 +505,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         raise CoefficientError("output_error: disturbance='ramp' is implemented for solver='gauss-newton' only")
     if not (isinstance(segment_duration, (int, float)) and segment_duration > 0):
         raise CoefficientError(f"output_error: segment_duration must be > 0, got {segment_duration!r}")
+    if not (isinstance(stall_tol, (int, float)) and stall_tol >= 0):
+        raise CoefficientError(f"output_error: stall_tol must be a number >= 0, got {stall_tol!r}")
     if solver not in ("gauss-newton", "ipopt"):
         raise CoefficientError(f"output_error: solver must be 'gauss-newton' or 'ipopt', got {solver!r}")
     start = start or vehicle
@@ -584,10 +636,13 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             _, Jt, Jd, Jc, _ = J
             return np.concatenate([Jt] + ([Jd] if disturbance == "constant" else []) + ([Jc] if n_c else []), axis=2)
 
+        dof_fit = max(int(mask.sum()) - (12 + 6 * G + n_d + n_c), 1)
+
         def solve(pv, S, Dv, Cv):
             lam = 1e-3
             r, J = evaluate(pv, S, Dv, Cv)
             cost = 0.5 * float(np.sum(r * r))
+            history = [cost]
             for it in range(max_iter):
                 loc = local_block(J)   # (G, m, nl): each segment's own unknowns
                 Jg = global_block(J)   # (G, m, ng): the coefficients (and a constant disturbance, the current)
@@ -600,11 +655,19 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                 while True:
                     Hll_d = Hll + lam * (np.einsum("gii->gi", Hll)[:, :, None] * np.eye(nl) + 1e-12 * np.eye(nl))
                     Hgg_d = Hgg + lam * (np.diag(np.diag(Hgg)) + 1e-12 * np.eye(len(Hgg)))
-                    inv = np.linalg.inv(Hll_d)
-                    S_c = Hgg_d - np.einsum("gij,gik,gkl->jl", Hlg, inv, Hlg)
-                    rhs = bg - np.einsum("gij,gik,gk->j", Hlg, inv, bl)
-                    dg = -np.linalg.solve(S_c, rhs)
-                    dl = -np.einsum("gij,gj->gi", inv, bl + np.einsum("gij,j->gi", Hlg, dg))
+                    try:  # a flat log can leave the damped system singular: then damp more, like a bad step
+                        inv = np.linalg.inv(Hll_d)
+                        S_c = Hgg_d - np.einsum("gij,gik,gkl->jl", Hlg, inv, Hlg)
+                        rhs = bg - np.einsum("gij,gik,gk->j", Hlg, inv, bl)
+                        dg = -np.linalg.solve(S_c, rhs)
+                        dl = -np.einsum("gij,gj->gi", inv, bl + np.einsum("gij,j->gi", Hlg, dg))
+                    except np.linalg.LinAlgError:
+                        dg = dl = None
+                    if dg is None or not (np.all(np.isfinite(dg)) and np.all(np.isfinite(dl))):
+                        lam *= 4.0
+                        if lam > 1e12:
+                            return pv, S, Dv, Cv, {"status": "stalled", "iterations": it, "cost": cost}
+                        continue
                     pv_n = pv + dg[:12]
                     k0 = 12
                     Dv_n, Cv_n = Dv.copy(), Cv.copy()
@@ -627,16 +690,24 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                         break
                     lam *= 4.0
                     if lam > 1e12:
-                        return pv, S, Dv, Cv, {"status": "stalled", "iterations": it}
+                        return pv, S, Dv, Cv, {"status": "stalled", "iterations": it, "cost": cost}
                 decrease = (cost - cost_n) / max(cost, 1e-300)
                 pv, S, Dv, Cv = pv_n, S_n, Dv_n, Cv_n
                 lam = max(lam / 3.0, 1e-9)
                 r, J = evaluate(pv, S, Dv, Cv)
                 cost = cost_n
+                history.append(cost)
                 # converged: no more decrease from a Gauss-Newton step (not a tiny damped one)
                 if lam < 1.0 and (decrease < 1e-10 or float(np.max(np.abs(dg[:12]))) < 1e-10):
-                    return pv, S, Dv, Cv, {"status": "converged", "iterations": it + 1}
-            return pv, S, Dv, Cv, {"status": "iteration limit", "iterations": max_iter}
+                    return pv, S, Dv, Cv, {"status": "converged", "iterations": it + 1, "cost": cost}
+                # stalled: STALL_WINDOW iterations that together lower the cost (half the chi-square, in units of
+                # the reduced chi-square) by less than stall_tol: a poorly excited log's flat valley, along which
+                # Levenberg-Marquardt creeps for hundreds of steps, each moving the estimate by a tiny fraction of
+                # its standard error (a decrease d means a move of about sqrt(2 d) standard errors)
+                unit = 2.0 * cost / dof_fit
+                if len(history) > STALL_WINDOW and history[-STALL_WINDOW - 1] - cost < stall_tol * unit:
+                    return pv, S, Dv, Cv, {"status": "cost stalled", "iterations": it + 1, "cost": cost}
+            return pv, S, Dv, Cv, {"status": "iteration limit", "iterations": max_iter, "cost": cost}
 
         for _ in range(max(1, passes)):
             pvec, S0, D, C, info = solve(pvec, S0, D, C)
@@ -652,8 +723,12 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         loc, Jg = local_block(J), global_block(J)
         Hll = np.einsum("gmi,gmj->gij", loc, loc)
         Hlg = np.einsum("gmi,gmj->gij", loc, Jg)
-        S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg, np.linalg.pinv(Hll), Hlg)
-        cov_g = np.linalg.pinv(S_c)  # the global block of (J'J)^-1
+        if not all(np.all(np.isfinite(x)) for x in (r, Hll, Hlg, Jg)):
+            raise CoefficientError("output_error: the model's prediction overflows on this log; check the log's units "
+                                   "and inputs")
+        S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg,
+                                                           np.linalg.pinv(Hll, hermitian=True), Hlg)
+        cov_g = covariance_from_information(S_c, "output_error")  # the global block of (J'J)^-1
         n_z = 12 + 6 * G + n_d + n_c
         resid = r.ravel()
     else:
@@ -698,7 +773,7 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         pdata = np.concatenate([Y.ravel(order="F"), np.where(Mk, 1.0 / sig[:, None], 0.0).ravel(order="F")])
         resid = np.asarray(res_fn(z0, pdata)).ravel()
         Jz = np.asarray(ca.DM(jac_fn(z0, pdata)).full())
-        cov_z = np.linalg.pinv(Jz.T @ Jz)
+        cov_z = covariance_from_information(Jz.T @ Jz, "output_error")
         glob = list(range(12)) + list(range(12 + 6 * G + (n_d if disturbance == "segment" else 0), len(z0)))
         cov_g = cov_z[np.ix_(glob, glob)]
         pvec = z0[:12]
@@ -708,7 +783,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     m_obs = int(mask.sum())
     dof = max(m_obs - n_z, 1)
     scale = float(resid @ resid) / dof
-    cov = cov_g[:12, :12] * scale * np.outer(theta_scale, theta_scale)
+    with np.errstate(invalid="ignore"):
+        cov = np.where(np.isinf(cov_g[:12, :12]), np.inf, cov_g[:12, :12] * scale * np.outer(theta_scale, theta_scale))
     beta = pvec * theta_scale
     fit = {}
     Wt = np.where(Mk, 1.0 / sig[:, None], 0.0)
@@ -735,12 +811,22 @@ def identified_set(result: Identification, vehicle: CoefficientSet, name: str, s
     notes = {n: f"identified ({result.method}) from a trajectory, relative std "
                 f"{result.identifiability.relative_std[n]:.2%}" for n in HYDRODYNAMIC_NAMES}
     base = {k: v for k, v in vehicle.values().items() if k not in HYDRODYNAMIC_NAMES}
-    cov = tuple(map(tuple, 0.5 * (result.covariance + result.covariance.T)))
+    # a coefficient the log does not determine at all (infinite variance) keeps its value but gets no covariance
+    known = [i for i, n in enumerate(HYDRODYNAMIC_NAMES) if math.isfinite(result.std[n])]
+    for i, n in enumerate(HYDRODYNAMIC_NAMES):
+        if i not in known:
+            notes[n] = f"not determined by the trajectory ({result.method}): the starting value, no covariance"
+    block = result.covariance[np.ix_(known, known)]
+    cov = tuple(map(tuple, 0.5 * (block + block.T)))
     try:
         return CoefficientSet(name=name, source=source, **base, **result.values, notes=notes,
-                              uncertainty=Uncertainty(HYDRODYNAMIC_NAMES, cov))
+                              uncertainty=Uncertainty(tuple(HYDRODYNAMIC_NAMES[i] for i in known), cov)
+                              if known else None)
     except CoefficientError as exc:
-        raise CoefficientError(f"identify: the identified coefficients are not a valid set: {exc}") from None
+        undetermined = result.identifiability.undetermined()
+        why = (f"; the log does not determine {undetermined} (relative std > {MAX_RELATIVE_STD:.0%}): excite those "
+               "motions more" if undetermined else "")
+        raise CoefficientError(f"identify: the identified coefficients are not a valid set: {exc}{why}") from None
 
 
 # -- experiment design and synthetic logs -----------------------------------------------------------------------

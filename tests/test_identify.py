@@ -109,11 +109,9 @@ def test_log_errors_name_file_line_and_column(tmp_path, edit, match):
         idn.load_log(tmp_path / "log.csv")
 
 
-@pytest.mark.slow
 def test_undetermined_coefficients_are_named(tmp_path, capsys):
-    # about 14 s alone (30 s under -n 2 on a shared machine): the poorly excited fit runs to the iteration limit
-    # (2 x 100 Levenberg-Marquardt steps; its cost stalls after ~5, then creeps along the flat valley), so a shorter
-    # log barely helps. No yaw excitation: the vehicle hardly turns, so the sway and yaw terms are not determined
+    # No yaw excitation: the vehicle hardly turns, so the sway and yaw terms are not determined. The poorly excited
+    # fit stops when its cost stalls (~50 + 7 steps, ~6 s; it used to creep along the flat valley to 2 x 100 steps)
     hong = coefficients.load("hong2022")
     flat = idn.add_navigation_noise(idn.exciting_rollout(hong, duration=60.0, dt=0.2, seed=0, substeps=4,
                                                          yaw_amplitude=0.0), np.random.default_rng(0))
@@ -121,13 +119,50 @@ def test_undetermined_coefficients_are_named(tmp_path, capsys):
                                                             **idn.STUDY_EXCITATION), np.random.default_rng(0))
     bad = idn.output_error(flat, hong, disturbance=None)
     good = idn.output_error(excited, hong, disturbance=None)
+    assert [p["status"] for p in bad.extra["passes"]] == ["cost stalled"] * 2
+    assert all(p["iterations"] < 100 for p in bad.extra["passes"])
+    assert [p["status"] for p in good.extra["passes"]] == ["converged"] * 2
     assert {"Y_v", "Y_vv", "N_r"} <= set(bad.identifiability.undetermined())
     assert not {"Y_v", "Y_vv", "N_r"} & set(good.identifiability.undetermined())
-    assert bad.condition_number > 3 * good.condition_number
+    for n in ("Y_v", "Y_vv", "N_r", "N_rr"):  # an order of magnitude less information without turns
+        assert bad.identifiability.relative_std[n] > 10 * good.identifiability.relative_std[n], n
+    assert bad.condition_number > good.condition_number
     idn.save_log(flat, tmp_path / "flat.csv")
     args = ["identify", str(tmp_path / "flat.csv")]  # equation error (fast): on a noisy log it determines little
     assert cli([*args, "-o", str(tmp_path / "b.toml"), "--strict"]) == 2
     assert "does not determine" in capsys.readouterr().err and not (tmp_path / "b.toml").exists()
+
+
+def test_information_without_content_gives_infinite_variance():
+    # a pseudo-inverse would call an unexcited coefficient perfectly determined (variance 0)
+    F = np.diag([4.0, 0.0, 1.0, 1.0, 2.0])
+    F[2, 3] = F[3, 2] = 1.0  # 2 and 3 always appear together: only their sum is determined
+    cov = idn.covariance_from_information(F * 1e6)
+    assert np.isinf(cov[1, 1]) and np.isinf(cov[2, 2]) and np.isinf(cov[3, 3])
+    assert cov[0, 0] == pytest.approx(0.25e-6) and cov[4, 4] == pytest.approx(0.5e-6) and cov[0, 4] == 0.0
+    good = np.array([[2.0, 1.0], [1.0, 2.0]])
+    assert np.allclose(idn.covariance_from_information(good), np.linalg.inv(good))
+    with pytest.raises(ValueError, match="not finite"):
+        idn.covariance_from_information(np.array([[1.0, np.nan], [np.nan, 1.0]]))
+
+
+def test_a_log_without_motion_is_named_not_a_linear_algebra_error(tmp_path, capsys):
+    # 12 s at rest, no input, navigation noise: nothing is excited
+    hong = coefficients.load("hong2022")
+    n = 60
+    rest = {"time": np.arange(n) * 0.2, "z": np.full(n, 5.0), **{c: np.zeros(n) for c in ("u", "v", "w", "r", "psi")},
+            **{c: np.zeros(n) for c in idn.TAU_COLUMNS}}
+    noisy = idn.add_navigation_noise(rest, np.random.default_rng(0))
+    result = idn.output_error(noisy, hong)
+    assert set(result.identifiability.undetermined()) == set(HYDRO)
+    assert np.isinf(result.std["Y_v"]) and result.condition_number == np.inf
+    assert all(p["status"] == "cost stalled" for p in result.extra["passes"])
+    idn.save_log(noisy, tmp_path / "rest.csv")
+    assert cli(["identify", str(tmp_path / "rest.csv"), "--method", "output-error", "--set", "hong2022",
+                "-o", str(tmp_path / "r.toml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and "does not determine" in err[0], err
+    assert not (tmp_path / "r.toml").exists()
 
 
 def test_cli_output_error_on_a_log(tmp_path, capsys):
