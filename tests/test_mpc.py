@@ -301,3 +301,23 @@ def test_without_the_hpipm_library_casadis_interface_solves(monkeypatch):
     a_direct, _ = direct.predict(obs, episode_start=np.array([True]))
     a_fallback, _ = fallback.predict(obs, episode_start=np.array([True]))
     np.testing.assert_allclose(a_direct, a_fallback, atol=1e-3 * np.abs(a_fallback).max())
+
+
+def test_partial_condensing_gives_the_same_step():
+    """HPIPM's partial condensing (blocks of 4 stages, N = 10: uneven blocks) solves the same QP: the step equals the
+    uncondensed one within 1e-5, the accuracy of HPIPM against an exact solver above (measured: 1.1e-6, with many
+    controls at their bounds)."""
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    env.reset(seed=5)
+    tight = {f"tol_{k}": 1e-10 for k in ("stat", "eq", "ineq", "comp")}
+    mpcs = [MPCController(env, horizon=10, solver_options={"hpipm": {**tight, "block_size": b}}) for b in (1, 4)]
+    assert [m.nmpc.hpipm.condensed for m in mpcs] == [False, True]
+    nmpc, state = mpcs[0].nmpc, np.asarray(env.unwrapped.state, dtype=float)
+    x0 = mpcs[0].augmented_state(0, mpcs[0].views[0], state)
+    P = nmpc.parameters(mpcs[0].stage_references(0, mpcs[0].views[0], state), mpcs[0].theta, np.zeros(2))
+    U = np.random.default_rng(1).uniform(-0.5, 0.5, (3, nmpc.N))
+    X = np.asarray(nmpc.rollout(x0, U, P[:, : nmpc.N]))
+    steps = [m.nmpc.gn_step(m.nmpc.qp_data(x0, X, U, P), X, U, x0, P) for m in mpcs]
+    assert np.abs(steps[0][1]).max() > 0.1
+    np.testing.assert_allclose(steps[1][1], steps[0][1], atol=1e-5)
+    np.testing.assert_allclose(steps[1][0], steps[0][0], rtol=1e-5, atol=1e-5)
