@@ -120,6 +120,7 @@ class MPCConfig:
         max_iter: Iteration cap: IPOPT iterations, or Gauss-Newton iterations of ``gn`` (and of ``rti`` when it
             has no warm start, at the first step of an episode).
         rti_iterations: Gauss-Newton iterations per control step of ``rti`` (1 is the classic RTI).
+        rti_tolerance: ``rti`` takes no further iteration once a step changes no control by more than this.
         jit: Compile the stage function to C with gcc (cached on disk, see :func:`compiled`); falls back to the VM.
         max_solve_time: A solve slower than this (s) counts as late and its plan is not used; default: no limit.
         depth_bounds: Optional ``(min, max)`` depth constraint (m) on the predicted states.
@@ -143,6 +144,7 @@ class MPCConfig:
     weights: dict[str, float] = field(default_factory=dict)
     max_iter: int = 100
     rti_iterations: int = 2
+    rti_tolerance: float = 1e-4
     jit: bool = True
     max_solve_time: float | None = None
     depth_bounds: tuple[float, float] | None = None
@@ -165,6 +167,9 @@ class MPCConfig:
             raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
         if not (isinstance(self.rti_iterations, int) and self.rti_iterations >= 1):
             raise ValueError(f"rti_iterations must be a positive integer, got {self.rti_iterations!r}")
+        if isinstance(self.rti_tolerance, bool) or not (isinstance(self.rti_tolerance, (int, float))
+                                                         and self.rti_tolerance >= 0):
+            raise ValueError(f"rti_tolerance must be a non-negative number, got {self.rti_tolerance!r}")
         if not 0 < self.estimator_gain <= 1:
             raise ValueError(f"estimator_gain must lie in (0, 1], got {self.estimator_gain!r}")
         if not 0 < self.forgetting <= 1:
@@ -540,7 +545,7 @@ class NMPC:
             if not (np.all(np.isfinite(dU)) and np.all(np.isfinite(dX))) or np.max(np.abs(dU)) > 2.0 + 1e-6:
                 ok = False  # an infeasible or failed QP returns no usable step
                 break
-            converged = np.max(np.abs(dU)) < 1e-4
+            converged = np.max(np.abs(dU)) < (1e-4 if cold else self.config.rti_tolerance)
             merit, alpha = float(data[-1]), 1.0
             if not cold:  # real-time iteration: a step that raises the merit is halved (at most twice)
                 last = converged or it + 1 == iterations
@@ -653,7 +658,7 @@ class NMPC:
         return sol, ok, time.perf_counter() - start
 
     def shift(self, sol: dict) -> dict:
-        """The solution shifted by one stage (last control repeated, last state predicted): the next warm start."""
+        """The solution shifted by one stage (last control and last state repeated): the next warm start."""
         X, U = sol["X"], sol["U"]
         U_next = np.concatenate([U[:, 1:], U[:, -1:]], axis=1)
         X_next = np.concatenate([X[:, 1:], X[:, -1:]], axis=1)

@@ -139,6 +139,8 @@ def test_unknown_options_fail_at_construction():
         MPCController(env, weights={"nonsense": 1.0}, jit=False)
     with pytest.raises(ValueError, match="oracle and adaptive"):
         MPCController(env, oracle=True, adaptive=True)
+    with pytest.raises(ValueError, match="rti_tolerance"):
+        MPCController(env, rti_tolerance=-1.0)
 
 
 def test_rls_converges_to_the_plant_on_an_exciting_trajectory():
