@@ -6,10 +6,12 @@
 * the same vector env with ``scenario=LEVEL`` (default ``hard``: every stressor on) against the nominal one,
   interleaved (goal >= 0.5).
 
-Trials are interleaved and the median is reported; the first trial of each is a warm-up and dropped.
+Trials are interleaved and the median is reported; the first trial of each is a warm-up and dropped. ``--clock cpu``
+times with the process's CPU time instead of the wall clock: on a machine shared with other jobs it measures this
+process's own work (the ratios are what to compare; absolute rates need a quiet machine either way).
 
     python benchmarks/env_speed.py [--ids auv_env/Waypoint-v1 ...] [--num-envs 1024] [--trials 7]
-        [--scenario hard] [--scenario-only]
+        [--scenario hard] [--scenario-only] [--clock wall|cpu]
 """
 
 from __future__ import annotations
@@ -27,6 +29,10 @@ import numpy as np
 
 import auv_env
 
+#: The timer of every measurement (``--clock``): wall clock by default, or this process's CPU time.
+CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
+clock = CLOCKS["wall"]
+
 
 def single_rate(env_id: str, steps: int, seed: int = 0) -> float:
     """Steps per second of one env (random actions drawn beforehand)."""
@@ -34,12 +40,12 @@ def single_rate(env_id: str, steps: int, seed: int = 0) -> float:
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
-    start = time.perf_counter()
+    start = clock()
     for a in actions:
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    rate = steps / (time.perf_counter() - start)
+    rate = steps / (clock() - start)
     env.close()
     return rate
 
@@ -51,10 +57,10 @@ def vector_rate(env_id: str, num_envs: int, steps: int, mode: str, seed: int = 0
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
     env.step(actions[0])
-    start = time.perf_counter()
+    start = clock()
     for a in actions:
         env.step(a)
-    rate = steps * num_envs / (time.perf_counter() - start)
+    rate = steps * num_envs / (clock() - start)
     env.close()
     return rate
 
@@ -71,7 +77,11 @@ def main() -> None:
     parser.add_argument("--json", help="also write the results here")
     parser.add_argument("--scenario", default="hard", help="level compared with nominal in the vector env")
     parser.add_argument("--scenario-only", action="store_true", help="only the scenario-vs-nominal comparison")
+    parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
+                        help="wall clock (default) or this process's CPU time (a machine shared with other jobs)")
     args = parser.parse_args()
+    global clock
+    clock = CLOCKS[args.clock]
     results = {}
     for env_id in args.ids:
         nominal, stressed = [], []
