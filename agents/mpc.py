@@ -297,11 +297,14 @@ class NMPC:
     def _merit_function(self) -> ca.Function:
         """The l1 merit ``(x0, X, U, P) -> cost + MERIT_PENALTY |gaps|_1`` alone (no Jacobians): the RTI's check."""
         N, nx, nu = self.N, self.nx, self.nu
+        x, u, p, x_next = ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("p", self.np), ca.SX.sym("x_next", nx)
+        # one SX stage (F and R inlined): a map of F_sx itself would, at N = 1, be F_sx and clash in the library
+        stage = ca.Function("auv_mpc_stage_merit", [x, u, p, x_next], [
+            ca.sumsqr(self.R_sx(x, u, p)) + MERIT_PENALTY * ca.sum1(ca.fabs(self.F_sx(x, u, p) - x_next))])
         x0, X, U, P = ca.MX.sym("x0", nx), ca.MX.sym("X", nx, N), ca.MX.sym("U", nu, N), ca.MX.sym("P", self.np, N + 1)
         Xs = ca.horzcat(x0, X[:, : N - 1]) if N > 1 else x0
-        gaps = self.F_sx.map(N)(Xs, U, P[:, :N]) - X
-        cost = ca.sumsqr(self.R_sx.map(N)(Xs, U, P[:, :N])) + ca.sumsqr(self.RT_sx(X[:, N - 1], P[:, N]))
-        return ca.Function("auv_mpc_merit", [x0, X, U, P], [cost + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))])
+        merit = ca.sum2(stage.map(N)(Xs, U, P[:, :N], X)) + ca.sumsqr(self.RT_sx(X[:, N - 1], P[:, N]))
+        return ca.Function("auv_mpc_merit", [x0, X, U, P], [merit])
 
     def _compile(self, qp_data: ca.Function) -> Path | None:
         """Compile the QP-data function (stage code inside, mapped), the merit, one step and the rollout together.
@@ -309,9 +312,11 @@ class NMPC:
         Returns the library (None: CasADi's virtual machine runs them).
         """
         functions = [qp_data, self._merit_function(), self.F_sx, self.rollout]
-        library = compiled_library(functions) if self.config.jit else None
+        unique = list({f.name(): f for f in functions}.values())  # at N = 1 CasADi's mapaccum is F itself
+        library = compiled_library(unique) if self.config.jit else None
         if library is not None:
-            functions = [ca.external(f.name(), str(library)) for f in functions]
+            external = {f.name(): ca.external(f.name(), str(library)) for f in unique}
+            functions = [external[f.name()] for f in functions]
         self.qp_data, self.merit, self.F, self.rollout = functions
         return library
 

@@ -323,3 +323,15 @@ def test_partial_condensing_gives_the_same_step():
     assert np.abs(steps[0][1]).max() > 0.1
     np.testing.assert_allclose(steps[1][1], steps[0][1], atol=1e-5)
     np.testing.assert_allclose(steps[1][0], steps[0][0], rtol=1e-5, atol=1e-5)
+
+
+def test_horizon_one_compiles(tmp_path, monkeypatch):
+    """At N = 1 CasADi's mapaccum returns the step function itself; it is compiled once (the duplicate definition
+    made gcc fail and the MPC fall back to the virtual machine)."""
+    monkeypatch.setenv("AUV_ENV_CACHE", str(tmp_path))
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    mpc = MPCController(env, horizon=1)
+    assert len(list(tmp_path.glob("*.so"))) == 1 and mpc.nmpc.F.class_name() == "External"
+    obs, _ = env.reset(seed=0)
+    mpc.predict(obs, episode_start=np.array([True]))
+    assert mpc.stats["failures"] == 0
