@@ -44,6 +44,7 @@ Any other non-numeric or infinite cell is an error naming the file, the line and
 
 from __future__ import annotations
 
+import collections
 import csv
 import functools
 import itertools
@@ -462,7 +463,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                  segment_duration: float = 3.0, disturbance: str | None = "ramp", current: bool = False,
                  sigma: Mapping[str, float] | None = None, max_substep: float = 0.05, passes: int = 2,
                  smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100,
-                 stall_tol: float = 0.05, jit: bool | None = None) -> Identification:
+                 stall_tol: float = 0.05, disturbance_prior: tuple[float, float] = (2.0, 5.0),
+                 jit: bool | None = None) -> Identification:
     """Output-error identification by multiple shooting over segments (module docstring).
 
     Args:
@@ -472,7 +474,14 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         segment_duration: Length of the shooting segments (s); each has its own free initial state.
         disturbance: ``None`` (no sway disturbance), ``"constant"`` (one constant d_Y), ``"segment"`` (one
             constant d_Y per segment) or ``"ramp"`` (d_Y linear in time within each segment: level and slope per
-            segment, for a disturbance that varies on the scale of a segment, such as an OU process).
+            segment, for a disturbance that varies on the scale of a segment) or ``"ou"`` (one value per time step,
+            with the prior of a stationary Ornstein-Uhlenbeck force of ``disturbance_prior`` = (std, correlation
+            time), each segment's first value from the stationary law). ``"ou"`` is for *analysis*: its standard
+            errors are the Cramer-Rao bound of the coefficients when the disturbance is unknown but its statistics
+            are (free levels per segment also absorb a steady turn's sway damping force; a prior does not), but its
+            estimate is the joint maximum a posteriori over coefficients and disturbance path, which is biased for
+            the terms that scale the disturbance's effect (a 10-minute study log: X_udot and Y_vdot 4 standard
+            errors off); use ``"ramp"`` for the estimate.
         current: Estimate a constant horizontal current (V_N, V_E) as well.
         sigma: Channel noise levels for the first pass (default :data:`DEFAULT_SIGMA`).
         max_substep: Largest RK4 sub-step (s) of the prediction.
@@ -487,6 +496,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             excited log's flat valley, where the estimate moves by a fraction of a standard error per step -
             besides converging (status ``"converged"``: no decrease from a Gauss-Newton step) and the iteration
             limit (``"iteration limit"``). 0 disables it.
+        disturbance_prior: ``(std in N, correlation time in s)`` of the OU sway force for ``disturbance="ou"``
+            (the study's disturbance: 2 N, 5 s).
         jit: Compile the step and its Jacobian to C (CasADi's JIT with gcc; ~20 s once per process, then ~6x
             faster). Default: for logs of more than 1500 samples, when a compiler exists.
 
@@ -498,11 +509,16 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     """
     import casadi as ca
 
-    if disturbance not in (None, "constant", "segment", "ramp"):
-        raise CoefficientError(f"output_error: disturbance must be None, 'constant', 'segment' or 'ramp', got "
+    if disturbance not in (None, "constant", "segment", "ramp", "ou"):
+        raise CoefficientError(f"output_error: disturbance must be None, 'constant', 'segment', 'ramp' or 'ou', got "
                                f"{disturbance!r}")
-    if disturbance == "ramp" and solver == "ipopt":
-        raise CoefficientError("output_error: disturbance='ramp' is implemented for solver='gauss-newton' only")
+    if disturbance in ("ramp", "ou") and solver == "ipopt":
+        raise CoefficientError(f"output_error: disturbance={disturbance!r} is implemented for solver='gauss-newton' "
+                               "only")
+    if not (len(disturbance_prior) == 2 and all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0
+                                                for x in disturbance_prior)):
+        raise CoefficientError(f"output_error: disturbance_prior must be (std in N, correlation time in s), both > 0, "
+                               f"got {disturbance_prior!r}")
     if not (isinstance(segment_duration, (int, float)) and segment_duration > 0):
         raise CoefficientError(f"output_error: segment_duration must be > 0, got {segment_duration!r}")
     if not (isinstance(stall_tol, (int, float)) and stall_tol >= 0):
@@ -548,7 +564,25 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     floor = 1e-3 * max(float(np.abs(theta0).max()), 1.0)  # signed scale: p = 1 is the start, p > 0 keeps the sign
     theta_scale = np.where(np.abs(theta0) >= floor, theta0, -floor)
     s_scale = np.array([1.0, 0.1, 0.1, 0.1, 0.1, 0.1])
-    n_d = {None: 0, "constant": 1, "segment": G, "ramp": 2 * G}[disturbance]  # ramp: levels, then slopes
+    n_d = {None: 0, "constant": 1, "segment": G, "ramp": 2 * G, "ou": G * K}[disturbance]  # ramp: levels, slopes
+    # ou: prior residuals P_g d_g per segment (d_g the K step values): d_0 / std, then the OU innovations
+    # (d_k - a d_{k-1}) / (std sqrt(1 - a^2)), a = exp(-h / T); padded steps (no effect) get d_k / std
+    n_prior = G * K if disturbance == "ou" else 0
+    prior = np.zeros((G, K, K)) if disturbance == "ou" else None
+    if prior is not None:
+        d_std, d_time = (float(x) for x in disturbance_prior)
+        h_seg = np.zeros((G, K))
+        for g, (a, b) in enumerate(segments):
+            h_seg[g, :b - a] = steps[a:b]
+        for g in range(G):
+            prior[g, 0, 0] = 1.0 / d_std
+            for k in range(1, K):
+                if h_seg[g, k] > 0:
+                    a_k = math.exp(-h_seg[g, k - 1] / d_time)
+                    q = d_std * math.sqrt(1.0 - a_k * a_k)
+                    prior[g, k, k], prior[g, k, k - 1] = 1.0 / q, -a_k / q
+                else:
+                    prior[g, k, k] = 1.0 / d_std
     ramp = np.zeros((G, K))  # ramp: d = level + slope (t - t_start) / segment_duration within a segment
     for g, (a, b) in enumerate(segments):
         ramp[g, :b - a] = (t[a:b] - t[a]) / segment_duration
@@ -573,6 +607,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     def d_per_segment(Dv: np.ndarray) -> np.ndarray:
         if not n_d:
             return np.zeros(G)
+        if disturbance == "ou":
+            return np.zeros(G)
         return Dv[:G] if disturbance in ("segment", "ramp") else np.full(G, Dv[0])
 
     def c3(Cv: np.ndarray) -> np.ndarray:
@@ -594,13 +630,16 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             Xs = np.zeros((G, K + 1, 6))
             Xs[:, 0] = x.T
             slope = Dv[G:] if disturbance == "ramp" else np.zeros(G)
+            d_ou = Dv.reshape(G, K) if disturbance == "ou" else np.zeros((G, K))
             sens = [np.tile(np.diag(s_scale), (G, 1, 1)), np.zeros((G, 6, 12)), np.zeros((G, 6, 1)),
                     np.zeros((G, 6, 3)), np.zeros((G, 6, 1))]
             J = [np.zeros((G, K + 1, 6, w_)) for w_ in (6, 12, 1, 3, 1)]
             J[0][:, 0] = sens[0]
+            if disturbance == "ou":  # d state / d (step value of the disturbance)
+                sens_ou, J_ou = np.zeros((G, 6, K)), np.zeros((G, K + 1, 6, K))
             for k in range(K):
-                out = stepj(x, U3[:, :, k], H3[:, :, k], th, (dd + slope * ramp[:, k] + D3[0, :, k])[None, :], cc,
-                            veh)
+                out = stepj(x, U3[:, :, k], H3[:, :, k], th,
+                            (dd + slope * ramp[:, k] + d_ou[:, k] + D3[0, :, k])[None, :], cc, veh)
                 x = np.asarray(out[0])
                 Xs[:, k + 1] = x.T
                 if want_jac:
@@ -614,9 +653,15 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                     B_d = np.asarray(out[3]).reshape(6, G, 1).transpose(1, 0, 2)
                     sens[4] = np.einsum("gij,gjk->gik", A, sens[4]) + B_d * ramp[:, k, None, None]
                     J[4][:, k + 1] = sens[4]
+                    if disturbance == "ou":
+                        sens_ou = np.einsum("gij,gjk->gik", A, sens_ou)
+                        sens_ou[:, :, k] += B_d[:, :, 0]
+                        J_ou[:, k + 1] = sens_ou
             Wt = np.where(Mk, 1.0 / sig[:, None], 0.0).reshape(6, G, K + 1).transpose(1, 2, 0)  # (G, K+1, 6)
             Yg = Y.reshape(6, G, K + 1).transpose(1, 2, 0)
             r = ((Xs - Yg) * Wt).reshape(G, m)
+            if prior is not None:  # the disturbance's prior residuals follow each segment's measurements
+                r = np.concatenate([r, np.einsum("gkj,gj->gk", prior, d_ou)], axis=1)
             if not want_jac:
                 return r, None
             w = Wt.reshape(G, m, 1)
@@ -625,18 +670,22 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             Jd = J[2].reshape(G, m, 1) * w
             Jc = J[3].reshape(G, m, 3)[:, :, :2] * w
             Je = J[4].reshape(G, m, 1) * w
-            return r, (Js, Jt, Jd, Jc, Je)
+            if prior is None:
+                return r, (Js, Jt, Jd, Jc, Je, None)
+            pad = [np.concatenate([X, np.zeros((G, K, X.shape[2]))], axis=1) for X in (Js, Jt, Jd, Jc, Je)]
+            Jo = np.concatenate([J_ou.reshape(G, m, K) * w, prior], axis=1)
+            return r, (*pad, Jo)
 
         def local_block(J):
-            Js, _, Jd, _, Je = J
-            return {"segment": np.concatenate([Js, Jd], axis=2), "ramp": np.concatenate([Js, Jd, Je], axis=2)
-                    }.get(disturbance, Js)
+            Js, _, Jd, _, Je, Jo = J
+            return {"segment": np.concatenate([Js, Jd], axis=2), "ramp": np.concatenate([Js, Jd, Je], axis=2),
+                    "ou": np.concatenate([Js, Jo], axis=2) if Jo is not None else None}.get(disturbance, Js)
 
         def global_block(J):
-            _, Jt, Jd, Jc, _ = J
+            _, Jt, Jd, Jc, _, _ = J
             return np.concatenate([Jt] + ([Jd] if disturbance == "constant" else []) + ([Jc] if n_c else []), axis=2)
 
-        dof_fit = max(int(mask.sum()) - (12 + 6 * G + n_d + n_c), 1)
+        dof_fit = max(int(mask.sum()) + n_prior - (12 + 6 * G + n_d + n_c), 1)
 
         def solve(pv, S, Dv, Cv):
             lam = 1e-3
@@ -681,6 +730,8 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                         Dv_n = Dv + dl[:, 6]
                     elif disturbance == "ramp":
                         Dv_n = Dv + np.concatenate([dl[:, 6], dl[:, 7]])
+                    elif disturbance == "ou":
+                        Dv_n = Dv + dl[:, 6:].ravel()
                     # a step into a region where the simulation blows up (e.g. a damping term of the wrong sign)
                     # gives a non-finite cost and is rejected like any step that does not decrease the cost
                     with np.errstate(over="ignore", invalid="ignore"):
@@ -713,7 +764,7 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             pvec, S0, D, C, info = solve(pvec, S0, D, C)
             stats.append(info)
             r, _ = evaluate(pvec, S0, D, C, want_jac=False)
-            e = r.reshape(G, K + 1, 6)
+            e = r[:, :m].reshape(G, K + 1, 6)
             mk = Mk.reshape(6, G, K + 1).transpose(1, 2, 0)
             sig = np.maximum(np.array([sig[j] * math.sqrt(float(np.mean(e[:, :, j][mk[:, :, j]] ** 2)))
                                        for j in range(6)]), 1e-6)  # floor: clean synthetic logs
@@ -729,8 +780,9 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg,
                                                            np.linalg.pinv(Hll, hermitian=True), Hlg)
         cov_g = covariance_from_information(S_c, "output_error")  # the global block of (J'J)^-1
-        n_z = 12 + 6 * G + n_d + n_c
+        n_z = 12 + 6 * G + n_d + n_c - n_prior  # a prior residual per disturbance value: those count as data
         resid = r.ravel()
+        resid_obs = r[:, :m].ravel()
     else:
         step = _step_function(substeps, smooth_abs)
         veh_dm = ca.DM(_vehicle_vector(vehicle))
@@ -791,7 +843,7 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     if solver == "ipopt":  # weighted residuals as (6, columns), in the column order of Y
         e_all = resid.reshape(-1, 6).T
     else:
-        e_all = resid.reshape(G, K + 1, 6).transpose(2, 0, 1).reshape(6, -1)
+        e_all = resid_obs.reshape(G, K + 1, 6).transpose(2, 0, 1).reshape(6, -1)
     for j, c in enumerate(_DYN):
         ok = Mk[j]
         y_c = Y[j, ok]
@@ -833,14 +885,17 @@ def identified_set(result: Identification, vehicle: CoefficientSet, name: str, s
 def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt: float = 0.02, seed: int = 0,
                      perturbation: float | None = None, disturbance: Any = None, substeps: int = 1,
                      heave_amplitude: float = 0.5, yaw_amplitude: float = 0.9,
-                     heave_gain: float = 1.0) -> dict[str, np.ndarray]:
-    """A free-running trajectory with multi-sine surge, heave and yaw excitation, logged from the env.
+                     heave_gain: float = 1.0, design: str = "multisine") -> dict[str, np.ndarray]:
+    """A free-running trajectory with multi-sine (or random-step) surge, heave and yaw input, logged from the env.
 
     Uses ``DepthHeading-v1`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
     depth-keeping term (scaled by ``heave_gain``) in the heave input, and random-phase multi-sines of
     0.02-0.5 Hz with amplitudes ``heave_amplitude`` and ``yaw_amplitude`` (normalised actions). The logged
     ``sway_disturbance`` is the truth (drop it to pretend it is unknown). For noisy logs excite harder
     (``heave_amplitude=1.0, heave_gain=0.5``): the quadratic heave damping needs large heave speeds.
+    ``design="steps"`` replaces the multi-sines by random levels held 1.5-6 s (:func:`_random_steps`; no yaw-rate
+    feedback): twice the heave speed and 1.7x the yaw rate, which over 10-minute noisy logs halves Z_ww's
+    standard error (11 -> 4 %) and Z_w's (4 -> 3 %).
     """
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise CoefficientError(f"duration must be a positive number of seconds, got {duration!r}")
@@ -852,24 +907,57 @@ def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt
                           substeps=substeps)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
+    if design not in DESIGNS:
+        raise CoefficientError(f"design must be one of {list(DESIGNS)}, got {design!r}")
     freqs = np.geomspace(0.02, 0.5, 8)
     phases = rng.uniform(0, 2 * math.pi, (3, len(freqs)))
     times = np.arange(steps) * dt
     sines = np.stack([np.sin(2 * math.pi * freqs[None, :] * times[:, None] + phases[j]).sum(axis=1) / len(freqs)
                       for j in range(3)])
+    if design == "steps":
+        sines = _random_steps(rng, times, steps)
     rows = []
     for k in range(steps):
         state = env.state
-        surge = 0.55 + 0.45 * np.tanh(2.0 * sines[0, k])
+        if design == "steps":  # the levels themselves; no yaw-rate feedback: tight turns at every speed
+            surge = sines[0, k]
+            yaw = float(np.clip(yaw_amplitude * sines[2, k], -1, 1))
+        else:
+            surge = 0.55 + 0.45 * np.tanh(2.0 * sines[0, k])
+            yaw = np.clip(yaw_amplitude * sines[2, k] - 0.3 * state[7], -1, 1)
         heave = np.clip(heave_gain * (0.08 * (20.0 - state[2]) - 0.5 * state[6]) + heave_amplitude * sines[1, k],
                         -1, 1)
-        yaw = np.clip(yaw_amplitude * sines[2, k] - 0.3 * state[7], -1, 1)
         _, _, terminated, truncated, _ = env.step(np.array([surge, heave, yaw]))
         rows.append(np.concatenate([[times[k]], state, env.tau, [env.sway_disturbance_value]]))
         if terminated or truncated:
             break
     data = np.array(rows)
     return {name: data[:, j] for j, name in enumerate((*LOG_COLUMNS, "sway_disturbance"))}
+
+
+#: Manoeuvre designs of :func:`exciting_rollout`.
+DESIGNS = ("multisine", "steps")
+
+
+def _random_steps(rng: np.random.Generator, times: np.ndarray, steps: int) -> np.ndarray:
+    """Piecewise-constant random levels (surge in [0.2, 1], heave in [-1, 1], yaw +-[0.4, 1]), each held 1.5-6 s.
+
+    Sway is unactuated; it is excited by turning at speed (``u r``): steps of the yaw command at random surge
+    levels give sway transients at every speed (Y_v) and tight turns at high speed large sideslip (Y_vv); heave
+    steps give large heave speeds (Z_ww).
+    """
+    out = np.zeros((3, steps))
+    for j, (lo, hi, signed) in enumerate(((0.2, 1.0, False), (-1.0, 1.0, False), (0.4, 1.0, True))):
+        k, sign = 0, 1.0
+        while k < steps:
+            hold = int(np.searchsorted(times, times[k] + rng.uniform(1.5, 6.0)))
+            level = rng.uniform(lo, hi)
+            if signed:
+                sign = -sign if rng.random() < 0.7 else sign
+                level *= sign
+            out[j, k:max(hold, k + 1)] = level
+            k = max(hold, k + 1)
+    return out
 
 
 def add_navigation_noise(log: Mapping[str, np.ndarray], rng: np.random.Generator,
@@ -908,18 +996,35 @@ def random_vehicle(seed: int, spread: float = 0.3, base: str = "hong2022") -> Co
                                                   for n in HYDRODYNAMIC_NAMES})
 
 
-def study_draw(seed: int, duration: float = 600.0, dt: float = 0.2) -> dict[str, Any]:
-    """One draw of the calibration study: a random vehicle, a noisy log, output and equation error on it."""
+def study_draw(seed: int, duration: float = 600.0, dt: float = 0.2, design: str = "steps",
+               known_disturbance: bool = False) -> dict[str, Any]:
+    """One draw of the calibration study: a random vehicle, a noisy log, output and equation error on it.
+
+    ``known_disturbance`` adds two analysis-only fits: ``"output-error, disturbance known"``, given the true sway
+    force (an oracle), whose standard errors are the Cramer-Rao bound of a log whose disturbance were measured,
+    and ``"output-error, OU prior"`` (``disturbance="ou"`` with the true statistics, started at the truth), whose
+    standard errors are the bound when only the disturbance's statistics are known: what the unknown
+    disturbance costs, whatever model of it a fit uses.
+    """
     import coefficients
 
     truth = random_vehicle(10_000 + seed)
     log = exciting_rollout(truth, duration=duration, dt=dt, seed=seed, disturbance=STUDY_DISTURBANCE, substeps=4,
-                           **STUDY_EXCITATION)
+                           design=design, **STUDY_EXCITATION)
     noisy = add_navigation_noise(log, np.random.default_rng(20_000 + seed))
-    oe = output_error(noisy, truth, start=coefficients.load("hong2022"))
-    ee = equation_error(noisy, truth)
-    out: dict[str, Any] = {"seed": seed, "truth": {n: getattr(truth, n) for n in HYDRODYNAMIC_NAMES}}
-    for label, res in (("output-error", oe), ("equation-error", ee)):
+    fits = [("output-error", output_error(noisy, truth, start=coefficients.load("hong2022"))),
+            ("equation-error", equation_error(noisy, truth))]
+    if known_disturbance:
+        oracle = dict(noisy, sway_disturbance=log["sway_disturbance"])
+        fits.append(("output-error, disturbance known",
+                     output_error(oracle, truth, start=coefficients.load("hong2022"), disturbance=None)))
+        prior = (STUDY_DISTURBANCE["std"], STUDY_DISTURBANCE["correlation_time"])
+        fits.append(("output-error, OU prior", output_error(noisy, truth, start=truth, disturbance="ou",
+                                                            segment_duration=6.0, disturbance_prior=prior)))
+    out: dict[str, Any] = {"seed": seed, "design": design,
+                           "truth": {n: getattr(truth, n) for n in HYDRODYNAMIC_NAMES},
+                           "status": [p["status"] for p in fits[0][1].extra["passes"]]}
+    for label, res in fits:
         out[label] = {n: {"value": res.values[n], "std": res.std[n],
                           "rel_error": res.values[n] / getattr(truth, n) - 1.0,
                           "z": (res.values[n] - getattr(truth, n)) / max(res.std[n], 1e-300)}
@@ -935,6 +1040,9 @@ def _study_main(argv: Sequence[str] | None = None) -> int:
                                      description="calibration study of output- vs equation-error identification")
     parser.add_argument("--draws", type=int, default=20)
     parser.add_argument("--duration", type=float, default=600.0)
+    parser.add_argument("--design", choices=DESIGNS, default="steps", help="the manoeuvre (exciting_rollout)")
+    parser.add_argument("--known-disturbance", action="store_true",
+                        help="also fit with the true disturbance given (an oracle): the information it costs")
     parser.add_argument("--json", help="write the per-draw results here (new file)")
     args = parser.parse_args(argv)
     if args.draws < 1 or not args.duration > 0:
@@ -943,24 +1051,34 @@ def _study_main(argv: Sequence[str] | None = None) -> int:
     if args.json and Path(args.json).exists():
         print(f"error: --json: {args.json} exists; refusing to overwrite it", file=sys.stderr)
         return 2
-    draws = [study_draw(i, args.duration) for i in range(args.draws)]
-    print(f"{args.draws} draws, {args.duration:g} s logs, DVL 0.04 m/s, depth 0.1 m, heading 3 deg, gyro 0.01 rad/s, "
-          "OU sway disturbance 2 N / 5 s")
-    print(f"{'coefficient':12s} {'OE max|err|':>11s} {'OE RMS err':>10s} {'OE cover95':>10s} {'OE zRMS':>8s}   "
-          f"{'EE mean err':>11s} {'EE cover95':>10s}")
+    draws = [study_draw(i, args.duration, design=args.design, known_disturbance=args.known_disturbance)
+             for i in range(args.draws)]
+    print(f"{args.draws} draws, {args.duration:g} s logs ({args.design} manoeuvre), DVL 0.04 m/s, depth 0.1 m, "
+          "heading 3 deg, gyro 0.01 rad/s, OU sway disturbance 2 N / 5 s")
+    known = "output-error, disturbance known"
+    print(f"{'coefficient':12s} {'OE max|err|':>11s} {'OE RMS err':>10s} {'OE cover95':>10s} {'OE zRMS':>8s} "
+          f"{'OE med std':>10s}" + (f" {'known-d std':>11s} {'OU-prior std':>11s}" if args.known_disturbance else "") +
+          f"   {'EE mean err':>11s} {'EE cover95':>10s}")
     hits = []
     for n in HYDRODYNAMIC_NAMES:
         e = np.array([d["output-error"][n]["rel_error"] for d in draws])
         z = np.array([d["output-error"][n]["z"] for d in draws])
+        rel_std = np.array([d["output-error"][n]["std"] / abs(d["truth"][n]) for d in draws])
         ee = np.array([d["equation-error"][n]["rel_error"] for d in draws])
         zee = np.array([d["equation-error"][n]["z"] for d in draws])
         hits.append(np.abs(z) <= 1.959964)
-        print(f"{n:12s} {np.abs(e).max():11.2%} {np.sqrt(np.mean(e * e)):10.2%} {np.mean(np.abs(z) <= 1.96):10.0%} "
-              f"{np.sqrt(np.mean(z * z)):8.2f}   {np.mean(ee):+11.1%} {np.mean(np.abs(zee) <= 1.96):10.0%}")
+        line = (f"{n:12s} {np.abs(e).max():11.2%} {np.sqrt(np.mean(e * e)):10.2%} {np.mean(np.abs(z) <= 1.96):10.0%} "
+                f"{np.sqrt(np.mean(z * z)):8.2f} {np.median(rel_std):10.2%}")
+        if args.known_disturbance:
+            line += "".join(f" {np.median([d[k][n]['std'] / abs(d['truth'][n]) for d in draws]):11.2%}"
+                            for k in (known, "output-error, OU prior"))
+        print(line + f"   {np.mean(ee):+11.1%} {np.mean(np.abs(zee) <= 1.96):10.0%}")
     h = np.array(hits)
     within = np.mean([[abs(d["output-error"][n]["rel_error"]) <= 0.05 for n in HYDRODYNAMIC_NAMES] for d in draws])
     print(f"output error: 95 % intervals cover the truth for {h.mean():.1%} of coefficient-draws; "
-          f"{within:.1%} of coefficient-draws within 5 %")
+          f"{within:.1%} of coefficient-draws within 5 %; passes stopped: "
+          + ", ".join(f"{k} {v}" for k, v in sorted(collections.Counter(x for d in draws
+                                                                        for x in d["status"]).items())))
     if args.json:
         Path(args.json).write_text(json.dumps(draws, indent=1), encoding="utf-8")
     return 0

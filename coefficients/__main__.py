@@ -217,8 +217,8 @@ def _identify(args: argparse.Namespace) -> int:
     vehicle = coefficients.load(args.set)
     start = coefficients.load(args.start) if args.start not in (None, "equation-error") else None
     if args.rollout:
-        log = idn.exciting_rollout(vehicle, duration=args.duration, dt=args.dt, seed=args.seed)
-        source = f"identified ({args.method}) from an exciting rollout of {vehicle.name} (multi-sine, " \
+        log = idn.exciting_rollout(vehicle, duration=args.duration, dt=args.dt, seed=args.seed, design=args.design)
+        source = f"identified ({args.method}) from an exciting rollout of {vehicle.name} ({args.design}, " \
                  f"{args.duration:g} s)"
     else:
         log = idn.load_log(log_path)
@@ -308,6 +308,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rollout", action="store_true", help="generate an exciting multi-sine rollout from the env")
     p.add_argument("--duration", type=_number("--duration", 0.0, low_open=True, high=86400.0), default=240.0)
     p.add_argument("--dt", type=_number("--dt", 0.0, low_open=True, high=10.0), default=0.02)
+    p.add_argument("--design", choices=("multisine", "steps"), default="multisine",
+                   help="--rollout manoeuvre: multi-sines, or random steps held 1.5-6 s (tighter turns, faster heave)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--save-log", help="write the generated rollout log here (new .csv)")
     p.add_argument("--name")

@@ -133,6 +133,41 @@ def test_undetermined_coefficients_are_named(tmp_path, capsys):
     assert "does not determine" in capsys.readouterr().err and not (tmp_path / "b.toml").exists()
 
 
+def test_ou_disturbance_prior(clean_log):
+    # a log without disturbance: the prior's zero path is the truth, so the coefficients come back exactly (one pass
+    # at the default noise levels: re-estimated from a clean log's residuals they fall to the floor, where the
+    # integrator's error, not the prior, decides the disturbance path)
+    truth, log = clean_log
+    result = idn.output_error(log, truth, start=coefficients.load("hong2022"), disturbance="ou", passes=1)
+    for n in HYDRO:
+        assert result.values[n] == pytest.approx(getattr(truth, n), rel=1e-3), n
+    # with an unknown OU sway force, knowing its statistics is worth more than free levels per segment, and less
+    # than knowing the force itself (sway damping's information)
+    truth = idn.random_vehicle(4)
+    log = idn.exciting_rollout(truth, duration=90.0, dt=0.2, seed=3, substeps=4, disturbance=idn.STUDY_DISTURBANCE,
+                               design="steps", **idn.STUDY_EXCITATION)
+    noisy = idn.add_navigation_noise(log, np.random.default_rng(3))
+    ramp = idn.output_error(noisy, truth, start=truth)
+    ou = idn.output_error(noisy, truth, start=truth, disturbance="ou", segment_duration=6.0)
+    known = idn.output_error(dict(noisy, sway_disturbance=log["sway_disturbance"]), truth, start=truth,
+                             disturbance=None)
+    for n in ("Y_v", "Y_vv"):
+        assert known.std[n] < ou.std[n] < ramp.std[n], n
+    with pytest.raises(ValueError, match="disturbance_prior"):
+        idn.output_error(noisy, truth, disturbance="ou", disturbance_prior=(2.0, 0.0))
+
+
+def test_steps_design_excites_heave_and_turns():
+    hong = coefficients.load("hong2022")
+    multi = idn.exciting_rollout(hong, duration=120.0, dt=0.2, seed=0, substeps=4, **idn.STUDY_EXCITATION)
+    steps = idn.exciting_rollout(hong, duration=120.0, dt=0.2, seed=0, substeps=4, design="steps",
+                                 **idn.STUDY_EXCITATION)
+    rms = {k: (np.sqrt(np.mean(multi[k] ** 2)), np.sqrt(np.mean(steps[k] ** 2))) for k in ("w", "r")}
+    assert rms["w"][1] > 1.5 * rms["w"][0] and rms["r"][1] > 1.3 * rms["r"][0], rms
+    with pytest.raises(ValueError, match="design"):
+        idn.exciting_rollout(hong, duration=10.0, design="chirp")
+
+
 def test_information_without_content_gives_infinite_variance():
     # a pseudo-inverse would call an unexcited coefficient perfectly determined (variance 0)
     F = np.diag([4.0, 0.0, 1.0, 1.0, 2.0])
@@ -181,12 +216,13 @@ def test_cli_output_error_on_a_log(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_noisy_ten_minute_logs_output_error_calibrated_equation_error_biased():
-    # two draws of the study (python -m auv_env.identification --draws 20 runs all 20; about 40 s each here)
+    # two draws of the study (python -m auv_env.identification --draws 20 runs all 20: 92.1 % covered; about 10 s
+    # each here, plus ~20 s compiling the step once per process)
     draws = [idn.study_draw(i) for i in range(2)]
     z = np.array([[d["output-error"][n]["z"] for n in HYDRO] for d in draws])
     oe = np.array([[d["output-error"][n]["rel_error"] for n in HYDRO] for d in draws])
     ee = np.array([[d["equation-error"][n]["rel_error"] for n in HYDRO] for d in draws])
-    assert np.mean(np.abs(z) <= 1.96) >= 0.8
+    assert np.mean(np.abs(z) <= 1.96) >= 0.9
     assert np.all(np.abs(z) < 4.0)
     rel_std = np.array([[d["output-error"][n]["std"] / abs(d["truth"][n]) for n in HYDRO] for d in draws])
     assert np.all(np.abs(oe)[rel_std < 0.02] < 0.05)  # the well-determined coefficients within 5 %
