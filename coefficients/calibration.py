@@ -5,7 +5,8 @@ with white noise, AR(1) noise within PMM runs and a bias per run; each estimate'
 For ``method="paper"`` the linear damping terms are left out: the harmonic method biases them by design (the
 quadratic leak, see :mod:`coefficients.estimation`).
 
-Run ``python -m coefficients.calibration [--draws 30]`` for the table.
+Run ``python -m coefficients.calibration [--draws 100]`` for the table (the coverage of 100 draws has a sampling
+error of about 1.5 points; of 30, about 3).
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def coverage_study(method: str = "combined", draws: int = 30, noise: float = 0.0
 def main(argv: Sequence[str] | None = None) -> int:
     """Print the coverage table."""
     parser = argparse.ArgumentParser(prog="python -m coefficients.calibration", description=__doc__)
-    parser.add_argument("--draws", type=int, default=30)
+    parser.add_argument("--draws", type=int, default=100)
     parser.add_argument("--noise", type=float, default=0.02)
     args = parser.parse_args(argv)
     if args.draws < 1 or not 0 < args.noise < 1:
