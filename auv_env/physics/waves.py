@@ -296,9 +296,17 @@ class StepFlow:
         s = t - self.t0
         c0, c1, c2, c3, c2x2 = self.coefficients
         s3 = 3.0 * s
-        if isinstance(c0, np.ndarray):  # (3, N): all axes at once
-            velocity = c0 + s * (c1 + s * (c2 + s * c3))
-            rate = c1 + s * (c2x2 + s3 * c3)
+        if isinstance(c0, np.ndarray):  # (3, N): all axes at once, Horner in place (the same operations)
+            velocity = s * c3
+            velocity += c2
+            velocity *= s
+            velocity += c1
+            velocity *= s
+            velocity += c0
+            rate = s3 * c3
+            rate += c2x2
+            rate *= s
+            rate += c1
             return (velocity[0], velocity[1], velocity[2]), (rate[0], rate[1], rate[2])
         (n0, e0, d0), (n1, e1, d1), (n2, e2, d2), (n3, e3, d3), (n2x2, e2x2, d2x2) = c0, c1, c2, c3, c2x2
         velocity = (n0 + s * (n1 + s * (n2 + s * n3)), e0 + s * (e1 + s * (e2 + s * e3)),
