@@ -701,11 +701,29 @@ class HpipmOcp:
     """
 
     #: HPIPM's IPM arguments settable here and their C types.
-    OPTIONS: ClassVar[dict[str, Any]] = {"iter_max": ctypes.c_int, "mu0": ctypes.c_double, "tol_stat": ctypes.c_double,
-               "tol_eq": ctypes.c_double, "tol_ineq": ctypes.c_double, "tol_comp": ctypes.c_double,
-               "alpha_min": ctypes.c_double, "reg_prim": ctypes.c_double, "warm_start": ctypes.c_int,
-               "pred_corr": ctypes.c_int, "cond_pred_corr": ctypes.c_int, "ric_alg": ctypes.c_int,
-               "split_step": ctypes.c_int}
+    OPTIONS: ClassVar[dict[str, Any]] = {
+        "iter_max": ctypes.c_int, "mu0": ctypes.c_double, "tol_stat": ctypes.c_double, "tol_eq": ctypes.c_double,
+        "tol_ineq": ctypes.c_double, "tol_comp": ctypes.c_double, "alpha_min": ctypes.c_double,
+        "reg_prim": ctypes.c_double, "warm_start": ctypes.c_int, "pred_corr": ctypes.c_int,
+        "cond_pred_corr": ctypes.c_int, "ric_alg": ctypes.c_int, "split_step": ctypes.c_int}
+    #: The C prototypes this binding is written for (checked against the headers the wheel ships: another HPIPM
+    #: version falls back to CasADi's interface instead of passing arguments in the wrong places).
+    PROTOTYPES: ClassVar[tuple[tuple[str, str], ...]] = (
+        ("hpipm_d_ocp_qp.h", "void d_ocp_qp_set_all(double **A, double **B, double **b, double **Q, double **S, "
+        "double **R, double **q, double **r, int **idxbx, double **lbx, double **ubx, int **idxbu, double **lbu, "
+        "double **ubu, double **C, double **D, double **lg, double **ug, double **Zl, double **Zu, double **zl, "
+        "double **zu, int **idxs, int **idxs_rev, double **ls, double **us, struct d_ocp_qp *qp);"),
+        ("hpipm_d_ocp_qp_dim.h", "void d_ocp_qp_dim_set_all(int *nx, int *nu, int *nbx, int *nbu, int *ng, int *ns, "
+         "struct d_ocp_qp_dim *dim);"),
+        ("hpipm_d_ocp_qp_sol.h", "void d_ocp_qp_sol_get_all(struct d_ocp_qp_sol *qp_sol, double **u, double **x, "
+         "double **ls, double **us, double **pi, double **lam_lb, double **lam_ub, double **lam_lg, "
+         "double **lam_ug, double **lam_ls, double **lam_us);"),
+        ("hpipm_d_part_cond.h", "void d_part_cond_qp_ws_create(struct d_ocp_qp_dim *ocp_dim, int *block_size, "
+         "struct d_ocp_qp_dim *part_dense_dim, struct d_part_cond_qp_arg *cond_arg, struct d_part_cond_qp_ws "
+         "*cond_ws, void *mem);"),
+        ("hpipm_d_part_cond.h", "void d_part_cond_qp_expand_sol(struct d_ocp_qp *ocp_qp, struct d_ocp_qp_sol "
+         "*part_dense_qp_sol, struct d_ocp_qp_sol *ocp_qp_sol, struct d_part_cond_qp_arg *cond_arg, "
+         "struct d_part_cond_qp_ws *cond_ws);"))
     MODES: ClassVar[dict[str, int]] = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
     _lib: Any = None
 
@@ -714,6 +732,10 @@ class HpipmOcp:
         """CasADi's ``libhpipm.so`` (ctypes), or None where it is missing or lacks the functions used here."""
         if cls._lib is None:
             try:
+                include = Path(ca.__file__).parent / "include"
+                for header, prototype in cls.PROTOTYPES:
+                    if prototype not in (include / header).read_text():
+                        raise OSError(f"{header} does not declare the expected {prototype.split('(')[0]}(...)")
                 lib = ctypes.CDLL(str(Path(ca.__file__).parent / "libhpipm.so"))
                 for name in ("dim", "", "sol", "ipm_arg", "ipm_ws"):
                     stem = f"d_ocp_qp_{name}_" if name else "d_ocp_qp_"

@@ -290,13 +290,15 @@ def test_direct_hpipm_options_are_checked():
 
 
 def test_without_the_hpipm_library_casadis_interface_solves(monkeypatch):
-    """Where CasADi's libhpipm.so cannot be called directly, qp_solver='hpipm' falls back to CasADi's conic
-    interface to the same solver (same first control within the QP tolerances)."""
+    """Where CasADi's libhpipm.so cannot be called directly (here: its headers declare another HPIPM API than the
+    binding's), qp_solver='hpipm' falls back to CasADi's conic interface to the same solver (same first control
+    within the QP tolerances)."""
     from agents.mpc import HpipmOcp
 
     env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     direct = MPCController(env, horizon=5, solver="gn")
-    monkeypatch.setattr(HpipmOcp, "_lib", False)
+    monkeypatch.setattr(HpipmOcp, "_lib", None)
+    monkeypatch.setattr(HpipmOcp, "PROTOTYPES", (("hpipm_d_ocp_qp.h", "void d_ocp_qp_set_all(double **A);"),))
     fallback = MPCController(env, horizon=5, solver="gn")
     assert hasattr(direct.nmpc, "hpipm") and not hasattr(fallback.nmpc, "hpipm")
     obs, _ = env.reset(seed=1)
