@@ -2,14 +2,17 @@
 
 For each task (Waypoint, PathFollowing, DepthHeading, StationKeeping; episodes limited to ``--steps`` steps), each
 horizon N and each route, the controller runs the same seeded episodes through ``agents.evaluate.run_episodes``
-(episode i on seed ``--seed + i``). Routes: ``rti`` with HPIPM (sparse OCP-structured QP) and with DAQP (condensed
-QP), ``ipopt`` (the multiple-shooting NLP, warm-started; the reference) and ``do-mpc`` (the same OCP - model, horizon,
+(episode i on seed ``--seed + i``). Routes: ``rti`` with HPIPM (sparse OCP-structured QP; ``rti-hpipm`` calls HPIPM
+directly, the default, ``rti-hpipm-casadi`` through CasADi's conic interface) and with DAQP (condensed QP),
+``ipopt`` (the multiple-shooting NLP, warm-started; the reference) and ``do-mpc`` (the same OCP - model, horizon,
 cost, constraints - built with do-mpc and solved by its default IPOPT, warm-started by do-mpc). Reported: first
 build time, median / p90 solve time, success rate, closed-loop cost (the task's stage cost, the MPC's own, summed over
-the realised trajectory), all measured in this run, plus speed-up and cost relative to IPOPT.
+the realised trajectory), all measured in this run, plus speed-up and cost relative to IPOPT. ``--profile`` instead
+shows where one real-time step's time goes (:func:`profile`).
 
-    python benchmarks/mpc_speed.py [--horizons 20 40] [--routes rti-hpipm rti-daqp ipopt do-mpc] [--episodes 5]
-        [--tasks Waypoint PathFollowing DepthHeading StationKeeping] [--steps 300] [--json out.json]
+    python benchmarks/mpc_speed.py [--horizons 20 40] [--routes rti-hpipm rti-hpipm-casadi rti-daqp ipopt do-mpc]
+        [--episodes 5] [--tasks Waypoint PathFollowing DepthHeading StationKeeping] [--steps 300] [--json out.json]
+    python benchmarks/mpc_speed.py --profile --steps 100 [--routes rti-hpipm rti-hpipm-casadi]
 
 do-mpc is optional (``pip install -e ".[bench]"``); without it that route is skipped with a note.
 """
@@ -188,13 +191,14 @@ class PartTimer:
 
 
 def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[str, Any]:
-    """Where one control step's time goes: per-step means (ms) of each part over one seeded closed loop.
+    """Where one control step's time goes: per-step medians (ms) of each part over one seeded closed loop.
 
     Parts: ``refs`` (the task's reference over the horizon) and ``params`` (packing the parameter matrix);
     ``qp_data`` (one compiled call: stage linearisation - exact step and Jacobians, mapped over the horizon - and
     the QP blocks; ``linearise`` times the mapped stage function alone, compiled alike, on the same inputs, as a
     share of it); ``qp`` (the QP solver); ``merit`` (the RTI's step check); ``other``: the rest of the step (Python
-    bookkeeping: warm start, shift, fallbacks, conversions). Also the mean QPs per step and IPM iterations per QP.
+    bookkeeping: warm start, shift, fallbacks, conversions; the parts' medians need not add up to the step's).
+    Also the mean QPs per step and IPM iterations per QP.
     The episode's first step (a converged cold solve) is left out.
     """
     import casadi as ca
@@ -228,16 +232,17 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
 
     nmpc.qp_data = sampled
     obs, _ = env.reset(seed=seed)
-    done, n = False, 0
+    done, n, per_step = False, 0, []
     while not done and n < steps:
+        timer.totals.clear()
         action, _ = controller.predict(obs, episode_start=np.array([n == 0]))
         obs, _, terminated, truncated, _ = env.step(action)
         done, n = terminated or truncated, n + 1
         if n == 1:  # the episode's first step is a converged cold solve: not an RTI step
-            timer.totals.clear()
             timer.calls.clear()
             iterations.clear()
-    n -= 1
+        else:
+            per_step.append(dict(timer.totals))
     N = horizon
     x0, X, U, P = (ca.MX.sym("x0", nmpc.nx), ca.MX.sym("X", nmpc.nx, N), ca.MX.sym("U", nmpc.nu, N),
                    ca.MX.sym("P", nmpc.np, N + 1))
@@ -256,8 +261,12 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
                 buffer[...] = value
             call()
         per_call = (time.perf_counter() - start) / len(samples)
-    ms = {part: timer.totals.get(part, 0.0) * 1e3 / n for part in ("step", "refs", "params", "qp_data", "qp", "merit")}
-    ms["other"] = ms["step"] - sum(ms[p] for p in ("refs", "params", "qp_data", "qp", "merit"))
+    parts = ("refs", "params", "qp_data", "qp", "merit")
+    for row in per_step:
+        row["other"] = row.get("step", 0.0) - sum(row.get(p, 0.0) for p in parts)
+    ms = {part: float(np.median([row.get(part, 0.0) for row in per_step])) * 1e3
+          for part in ("step", *parts, "other")}  # medians over the steps (load spikes on a shared machine)
+    n = len(per_step)
     ms["linearise"] = per_call * 1e3 * timer.calls.get("qp_data", 0) / n
     ms["qps_per_step"] = timer.calls.get("qp", 0) / n
     ms["ipm_iterations"] = float(np.mean(iterations)) if iterations else float("nan")
