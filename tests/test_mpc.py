@@ -237,7 +237,8 @@ def _closed_loop_cost(env, mpc, seed, steps):
 def test_rti_closed_loop_cost_matches_ipopt_on_path_following():
     """PathFollowing, N = 40, 40 steps: two real-time iterations with full steps oscillated (the second step raised
     the l1 merit; closed-loop cost +6.7 % vs IPOPT here); with the merit check (a step that raises the merit is
-    halved) the RTI's closed-loop cost is within 3 % of IPOPT's (measured: within 0.1 %)."""
+    halved) the RTI's closed-loop cost is within 3 % of IPOPT's (measured: within 0.1 %). ~12 s: 40 IPOPT solves
+    at N = 40 (the oscillation needs the long horizon and ~30 steps to show)."""
     env = auv_env.make("auv_env/PathFollowing-v1", max_episode_steps=300)
     costs = {solver: _closed_loop_cost(env, MPCController(env, horizon=40, solver=solver), 1000, 40)
              for solver in ("ipopt", "rti")}
