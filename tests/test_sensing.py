@@ -279,7 +279,8 @@ def test_filter_jacobian_matches_finite_differences():
     x = np.array([1.0, 2.0, 5.0, 0.4, 0.9, 0.1, 0.05, 0.2, 3.0, -1.5, 0.5, 0.2, 0.01, 0.001, 0.003])
     tau = [20.0, -5.0, 1.0]
     n = dynamics.substeps_for(float(dynamics.stiffness_bound(FLOAT_OPS, x[:8].tolist(), f._params, None)), DT)
-    J = np.asarray(ekf._jacobian_function(f.coefficients, DT, n, f._sway_decay)(x, tau))
+    assert n > 1  # the product of sub-step Jacobians is what is checked
+    J = f.transition_jacobian(x, tau)
 
     def transition(z):
         wrench = [tau[0] + z[8], tau[1] + z[10], tau[2] + z[11]]

@@ -23,7 +23,7 @@ The filter only ever reads measurements, the actions it was told about and its o
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,23 +73,51 @@ class FilterSettings:
                 raise ValueError(f"filter settings: {key} must be a positive number, got {value!r}")
 
 
-_JACOBIANS: dict[tuple, Any] = {}
+_SUBSTEPS: dict[tuple, Any] = {}
 
 
-def _jacobian_function(coefficients: Any, dt: float, substeps: int, sway_decay: float) -> Any:
-    """CasADi ``(X, tau) -> dX_next/dX`` of the transition with ``substeps`` RK4 sub-steps, built once per model."""
-    key = (tuple(float(v) for v in dynamics.model_parameters(coefficients)), dt, substeps, sway_decay)
-    if key not in _JACOBIANS:
+def _substep_function(coefficients: Any) -> Any:
+    """CasADi ``(X, tau, h) -> (X after one RK4 sub-step of h s, its Jacobian dX'/dX)``, built once per model.
+
+    The loads are held over the sub-step (the sway load's decay is applied once per control step), so the Jacobian
+    of ``n`` sub-steps is the product of ``n`` of these - the chain rule, exact - built in milliseconds for every
+    sub-step count the stiffness asks for (the symbolic Jacobian of n expanded sub-steps took ~0.1 s per count).
+    """
+    key = tuple(float(v) for v in dynamics.model_parameters(coefficients))
+    if key not in _SUBSTEPS:
         import casadi
 
         X = casadi.SX.sym("X", DIM)
         tau = casadi.SX.sym("tau", 3)
+        h = casadi.SX.sym("h")
         loads = X[8], X[9], X[10], X[11]
         wrench = casadi.vertcat(tau[0] + loads[0], tau[1] + loads[2], tau[2] + loads[3])
-        vehicle = dynamics.rk4_step(X[:8], wrench, coefficients, dt, sway_disturbance=loads[1], substeps=substeps)
-        nxt = casadi.vertcat(vehicle, loads[0], sway_decay * loads[1], loads[2], loads[3], X[12:])
-        _JACOBIANS[key] = casadi.Function("ekf_jacobian", [X, tau], [casadi.jacobian(nxt, X)])
-    return _JACOBIANS[key]
+        vehicle = dynamics.rk4_step(X[:8], wrench, coefficients, h, sway_disturbance=loads[1])
+        nxt = casadi.vertcat(vehicle, X[8:])
+        _SUBSTEPS[key] = casadi.Function("ekf_substep", [X, tau, h], [nxt, casadi.jacobian(nxt, X)])
+    return _SUBSTEPS[key]
+
+
+_CHAINS: dict[tuple, Any] = {}
+
+
+def _step_jacobian(coefficients: Any, substeps: int) -> Any:
+    """CasADi ``(X, tau, h) -> dX/dX0`` over ``substeps`` sub-steps of h: the product of the sub-step Jacobians.
+
+    A graph of ``substeps`` calls of :func:`_substep_function` (milliseconds to build, one call to evaluate).
+    """
+    key = (tuple(float(v) for v in dynamics.model_parameters(coefficients)), substeps)
+    if key not in _CHAINS:
+        import casadi
+
+        substep = _substep_function(coefficients)
+        X, tau, h = casadi.MX.sym("X", DIM), casadi.MX.sym("tau", 3), casadi.MX.sym("h")
+        xk, F = substep(X, tau, h)
+        for _ in range(substeps - 1):
+            xk, J = substep(xk, tau, h)
+            F = casadi.mtimes(J, F)
+        _CHAINS[key] = casadi.Function("ekf_jacobian", [X, tau, h], [F])
+    return _CHAINS[key]
 
 
 class NavigationFilter:
@@ -174,7 +202,7 @@ class NavigationFilter:
 
         The mean goes through the environments' integrator (:func:`auv_env.physics.dynamics.integrate`: RK4 with
         sub-steps from the stiffness); the Jacobian is CasADi's exact derivative of RK4 with the sub-step count
-        that integrator picks at the current estimate (functions cached per count).
+        that integrator picks at the current estimate (a product of one-sub-step Jacobians: the chain rule).
         """
         x = self.x
         t = [float(v) for v in tau]
@@ -182,14 +210,20 @@ class NavigationFilter:
         wrench = (t[0] + loads[0], t[1] + loads[2], t[2] + loads[3])
         vehicle = dynamics.integrate(x[:8], wrench, self.coefficients, self.dt, sway_disturbance=loads[1],
                                      min_substeps=self.min_substeps)
-        n = dynamics.substeps_for(float(dynamics.stiffness_bound(FLOAT_OPS, x[:8].tolist(), self._params, None)),
-                                  self.dt, self.min_substeps)
-        F = np.asarray(_jacobian_function(self.coefficients, self.dt, n, self._sway_decay)(x, t))
+        F = self.transition_jacobian(x, t)
         nxt = x.copy()
         nxt[:8] = vehicle
         nxt[9] = self._sway_decay * loads[1]
         self.x = nxt
         self.P = F @ self.P @ F.T + self.Q
+
+    def transition_jacobian(self, x: np.ndarray, tau: Sequence[float]) -> np.ndarray:
+        """``dX_next/dX`` of one step from ``x`` under ``tau``, with the sub-step count the integrator picks there."""
+        n = dynamics.substeps_for(float(dynamics.stiffness_bound(FLOAT_OPS, x[:8].tolist(), self._params, None)),
+                                  self.dt, self.min_substeps)
+        F = np.array(_step_jacobian(self.coefficients, n)(x, tau, self.dt / n))
+        F[9] *= self._sway_decay  # the sway load decays once per step
+        return F
 
     def update(self, measurements: Mapping[str, Any]) -> None:
         """Fuse the valid readings of one step (see the module docstring)."""
