@@ -74,6 +74,9 @@ DEFAULT_SIGMA = {"z": 0.1, "psi": math.radians(3.0), "u": 0.04, "v": 0.04, "w": 
 MIN_SAMPLES = 10
 #: Relative standard error above which a coefficient counts as not determined by the log.
 MAX_RELATIVE_STD = 0.1
+#: The cluster-robust sandwich's clusters per global unknown, at least (fewer leave its middle matrix noisy or
+#: singular: a 60 s log has 4 clusters of 15 s for 12 coefficients).
+MIN_CLUSTERS_PER_UNKNOWN = 3
 #: Iterations over which output error's Gauss-Newton judges that its cost has stalled (``stall_tol``).
 STALL_WINDOW = 5
 
@@ -464,6 +467,7 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                  sigma: Mapping[str, float] | None = None, max_substep: float = 0.05, passes: int = 2,
                  smooth_abs: float | None = 1e-3, solver: str = "gauss-newton", max_iter: int = 100,
                  stall_tol: float = 0.05, disturbance_prior: tuple[float, float] = (2.0, 5.0),
+                 covariance: str = "model", cluster_duration: float = 15.0,
                  jit: bool | None = None) -> Identification:
     """Output-error identification by multiple shooting over segments (module docstring).
 
@@ -498,6 +502,13 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             limit (``"iteration limit"``). 0 disables it.
         disturbance_prior: ``(std in N, correlation time in s)`` of the OU sway force for ``disturbance="ou"``
             (the study's disturbance: 2 N, 5 s).
+        covariance: ``"model"`` (default): ``(J'WJ)^-1`` times the reduced chi-square, right for white residuals;
+            ``"sandwich"`` (Gauss-Newton): cluster-robust, ``H^-1 (sum_c s_c s_c') H^-1`` with ``s_c`` the score
+            of the coefficients over a cluster of consecutive segments spanning ``cluster_duration``, right also
+            when the model errors are correlated in time (an unknown disturbance that the per-segment ramp follows
+            only roughly); it needs at least :data:`MIN_CLUSTERS_PER_UNKNOWN` clusters per global unknown (the
+            meat's rank and noise), i.e. a long log. ``extra`` holds both standard errors where both exist.
+        cluster_duration: Span (s) of the sandwich's clusters; longer than the model errors' correlation time.
         jit: Compile the step and its Jacobian to C (CasADi's JIT with gcc; ~20 s once per process, then ~6x
             faster). Default: for logs of more than 1500 samples, when a compiler exists.
 
@@ -521,6 +532,12 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
                                f"got {disturbance_prior!r}")
     if not (isinstance(segment_duration, (int, float)) and segment_duration > 0):
         raise CoefficientError(f"output_error: segment_duration must be > 0, got {segment_duration!r}")
+    if covariance not in ("sandwich", "model"):
+        raise CoefficientError(f"output_error: covariance must be 'sandwich' or 'model', got {covariance!r}")
+    if not (isinstance(cluster_duration, (int, float)) and cluster_duration > 0):
+        raise CoefficientError(f"output_error: cluster_duration must be > 0, got {cluster_duration!r}")
+    if covariance == "sandwich" and solver != "gauss-newton":
+        raise CoefficientError("output_error: covariance='sandwich' is implemented for solver='gauss-newton' only")
     if not (isinstance(stall_tol, (int, float)) and stall_tol >= 0):
         raise CoefficientError(f"output_error: stall_tol must be a number >= 0, got {stall_tol!r}")
     if solver not in ("gauss-newton", "ipopt"):
@@ -565,6 +582,13 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     theta_scale = np.where(np.abs(theta0) >= floor, theta0, -floor)
     s_scale = np.array([1.0, 0.1, 0.1, 0.1, 0.1, 0.1])
     n_d = {None: 0, "constant": 1, "segment": G, "ramp": 2 * G, "ou": G * K}[disturbance]  # ramp: levels, slopes
+    n_global = 12 + (disturbance == "constant") + 2 * bool(current)
+    n_clusters = math.ceil(G / max(1, math.ceil(cluster_duration / segment_duration - 1e-9)))
+    if covariance == "sandwich" and n_clusters < MIN_CLUSTERS_PER_UNKNOWN * n_global:
+        raise CoefficientError(f"output_error: covariance='sandwich' needs at least {MIN_CLUSTERS_PER_UNKNOWN} "
+                               f"clusters per unknown ({MIN_CLUSTERS_PER_UNKNOWN * n_global} of "
+                               f"{cluster_duration:g} s); this log gives {n_clusters}: use covariance='model' or a "
+                               "longer log")
     # ou: prior residuals P_g d_g per segment (d_g the K step values): d_0 / std, then the OU innovations
     # (d_k - a d_{k-1}) / (std sqrt(1 - a^2)), a = exp(-h / T); padded steps (no effect) get d_k / std
     n_prior = G * K if disturbance == "ou" else 0
@@ -777,9 +801,21 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         if not all(np.all(np.isfinite(x)) for x in (r, Hll, Hlg, Jg)):
             raise CoefficientError("output_error: the model's prediction overflows on this log; check the log's units "
                                    "and inputs")
-        S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg,
-                                                           np.linalg.pinv(Hll, hermitian=True), Hlg)
+        Hll_inv = np.linalg.pinv(Hll, hermitian=True)
+        S_c = np.einsum("gmi,gmj->ij", Jg, Jg) - np.einsum("gij,gik,gkl->jl", Hlg, Hll_inv, Hlg)
         cov_g = covariance_from_information(S_c, "output_error")  # the global block of (J'J)^-1
+        # cluster-robust sandwich: each segment's score of the global unknowns (its own unknowns projected out),
+        # summed over clusters of consecutive segments spanning cluster_duration, so that model errors correlated
+        # over a few seconds (a disturbance the ramp does not follow) count at their real weight
+        J_eff = Jg - np.einsum("gmi,gij,gjk->gmk", loc, Hll_inv, Hlg)
+        scores = np.einsum("gmi,gm->gi", J_eff, r)
+        per = max(1, math.ceil(cluster_duration / segment_duration - 1e-9))
+        sums = np.add.reduceat(scores, np.arange(0, G, per), axis=0)
+        n_cl = len(sums)
+        meat = sums.T @ sums * (n_cl / max(n_cl - 1, 1))
+        fin = np.isfinite(np.diag(cov_g))
+        cov_sandwich = np.where(np.isfinite(cov_g), 0.0, cov_g)
+        cov_sandwich[np.ix_(fin, fin)] = cov_g[np.ix_(fin, fin)] @ meat[np.ix_(fin, fin)] @ cov_g[np.ix_(fin, fin)]
         n_z = 12 + 6 * G + n_d + n_c - n_prior  # a prior residual per disturbance value: those count as data
         resid = r.ravel()
         resid_obs = r[:, :m].ravel()
@@ -837,6 +873,14 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
     scale = float(resid @ resid) / dof
     with np.errstate(invalid="ignore"):
         cov = np.where(np.isinf(cov_g[:12, :12]), np.inf, cov_g[:12, :12] * scale * np.outer(theta_scale, theta_scale))
+        std_model = np.sqrt(np.diag(cov))
+        std_sandwich = None
+        if solver == "gauss-newton" and n_clusters >= MIN_CLUSTERS_PER_UNKNOWN * n_global:
+            cov_s = np.where(np.isinf(cov_sandwich[:12, :12]), np.inf,
+                             cov_sandwich[:12, :12] * np.outer(theta_scale, theta_scale))
+            std_sandwich = np.sqrt(np.diag(cov_s))
+            if covariance == "sandwich":
+                cov = cov_s
     beta = pvec * theta_scale
     fit = {}
     Wt = np.where(Mk, 1.0 / sig[:, None], 0.0)
@@ -850,6 +894,9 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
         err = e_all[j, ok] / Wt[j, ok]
         fit[c] = 1.0 - float(np.sum(err ** 2)) / max(float(np.sum((y_c - y_c.mean()) ** 2)), 1e-300)
     extra: dict[str, Any] = {"sigma": dict(zip(_DYN, sig.tolist())), "segments": G, "substeps": substeps,
+                             "covariance": covariance, "std_model": dict(zip(HYDRODYNAMIC_NAMES, std_model.tolist())),
+                             **({"std_sandwich": dict(zip(HYDRODYNAMIC_NAMES, std_sandwich.tolist()))}
+                                if std_sandwich is not None else {}),
                              "solver": solver, "passes": stats}
     if n_d:
         extra["sway_disturbance"] = np.asarray(D).tolist()
@@ -1023,11 +1070,14 @@ def study_draw(seed: int, duration: float = 600.0, dt: float = 0.2, design: str 
                                                             segment_duration=6.0, disturbance_prior=prior)))
     out: dict[str, Any] = {"seed": seed, "design": design,
                            "truth": {n: getattr(truth, n) for n in HYDRODYNAMIC_NAMES},
-                           "status": [p["status"] for p in fits[0][1].extra["passes"]]}
+                           "status": [p["status"] for p in fits[0][1].extra["passes"]],
+                           "covariance": fits[0][1].extra["covariance"]}
     for label, res in fits:
         out[label] = {n: {"value": res.values[n], "std": res.std[n],
                           "rel_error": res.values[n] / getattr(truth, n) - 1.0,
-                          "z": (res.values[n] - getattr(truth, n)) / max(res.std[n], 1e-300)}
+                          "z": (res.values[n] - getattr(truth, n)) / max(res.std[n], 1e-300),
+                          **{f"z_{kind}": (res.values[n] - getattr(truth, n)) / max(res.extra[f"std_{kind}"][n], 1e-300)
+                             for kind in ("model", "sandwich") if f"std_{kind}" in res.extra}}
                       for n in HYDRODYNAMIC_NAMES}
     return out
 
@@ -1075,7 +1125,11 @@ def _study_main(argv: Sequence[str] | None = None) -> int:
         print(line + f"   {np.mean(ee):+11.1%} {np.mean(np.abs(zee) <= 1.96):10.0%}")
     h = np.array(hits)
     within = np.mean([[abs(d["output-error"][n]["rel_error"]) <= 0.05 for n in HYDRODYNAMIC_NAMES] for d in draws])
-    print(f"output error: 95 % intervals cover the truth for {h.mean():.1%} of coefficient-draws; "
+    zs = np.array([[d["output-error"][n].get("z_sandwich", np.nan) for n in HYDRODYNAMIC_NAMES] for d in draws])
+    by = np.mean(np.abs(zs) <= 1.959964, axis=0)
+    print(f"output error: 95 % intervals cover the truth for {h.mean():.1%} of coefficient-draws "
+          f"({draws[0]['covariance']} covariance; the cluster-robust sandwich: {np.mean(np.abs(zs) <= 1.959964):.1%}, "
+          f"lowest {HYDRODYNAMIC_NAMES[int(np.argmin(by))]} {by.min():.0%}); "
           f"{within:.1%} of coefficient-draws within 5 %; passes stopped: "
           + ", ".join(f"{k} {v}" for k, v in sorted(collections.Counter(x for d in draws
                                                                         for x in d["status"]).items())))

@@ -155,6 +155,8 @@ def test_ou_disturbance_prior(clean_log):
         assert known.std[n] < ou.std[n] < ramp.std[n], n
     with pytest.raises(ValueError, match="disturbance_prior"):
         idn.output_error(noisy, truth, disturbance="ou", disturbance_prior=(2.0, 0.0))
+    with pytest.raises(ValueError, match="clusters per unknown"):  # 90 s: 6 clusters of 15 s for 12 coefficients
+        idn.output_error(noisy, truth, covariance="sandwich")
 
 
 def test_steps_design_excites_heave_and_turns():
@@ -216,7 +218,7 @@ def test_cli_output_error_on_a_log(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_noisy_ten_minute_logs_output_error_calibrated_equation_error_biased():
-    # two draws of the study (python -m auv_env.identification --draws 20 runs all 20: 92.1 % covered; about 10 s
+    # two draws of the study (python -m auv_env.identification --draws 20 runs all 20: 93.3 % covered; about 10 s
     # each here, plus ~20 s compiling the step once per process)
     draws = [idn.study_draw(i) for i in range(2)]
     z = np.array([[d["output-error"][n]["z"] for n in HYDRO] for d in draws])
@@ -224,6 +226,9 @@ def test_noisy_ten_minute_logs_output_error_calibrated_equation_error_biased():
     ee = np.array([[d["equation-error"][n]["rel_error"] for n in HYDRO] for d in draws])
     assert np.mean(np.abs(z) <= 1.96) >= 0.9
     assert np.all(np.abs(z) < 4.0)
+    # the cluster-robust sandwich (covariance="sandwich") agrees with the model-based errors within a factor 1.5
+    ratio = np.array([[d["output-error"][n]["z"] / d["output-error"][n]["z_sandwich"] for n in HYDRO] for d in draws])
+    assert 1 / 1.5 < np.median(ratio) < 1.5
     rel_std = np.array([[d["output-error"][n]["std"] / abs(d["truth"][n]) for n in HYDRO] for d in draws])
     assert np.all(np.abs(oe)[rel_std < 0.02] < 0.05)  # the well-determined coefficients within 5 %
     assert np.median(np.abs(ee)) > 5 * np.median(np.abs(oe))  # errors in variables bias equation error
