@@ -484,8 +484,9 @@ def output_error(log: Mapping[str, np.ndarray], vehicle: CoefficientSet, start: 
             errors are the Cramer-Rao bound of the coefficients when the disturbance is unknown but its statistics
             are (free levels per segment also absorb a steady turn's sway damping force; a prior does not), but its
             estimate is the joint maximum a posteriori over coefficients and disturbance path, which is biased for
-            the terms that scale the disturbance's effect (a 10-minute study log: X_udot and Y_vdot 4 standard
-            errors off); use ``"ramp"`` for the estimate.
+            the terms that scale the disturbance's effect (20 ten-minute study logs: X_udot, Y_vdot and Y_vv 3
+            standard errors off on average, X_udot by -13 %, Y_vv by -35 %; 67 % coverage); use ``"ramp"`` for the
+            estimate (mean z-scores within +-0.5 on the same logs).
         current: Estimate a constant horizontal current (V_N, V_E) as well.
         sigma: Channel noise levels for the first pass (default :data:`DEFAULT_SIGMA`).
         max_substep: Largest RK4 sub-step (s) of the prediction.
