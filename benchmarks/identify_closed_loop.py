@@ -2,7 +2,7 @@
 
 A held-out random vehicle, a noisy 10-minute log (the study's: DVL 0.04 m/s, depth 0.1 m, heading 3 deg, gyro
 0.01 rad/s, an unknown OU sway force 2 N / 5 s), output error from ``hong2022``; then NMPC with the identified set
-and NMPC with the true set (the oracle) on the true plant, StationKeeping-v1, the same seeds. Prints mean return and
+and NMPC with the true set (the oracle) on the true plant, StationKeeping-v2, the same seeds. Prints mean return and
 RMS distance of both and their relative differences (the slow test
 ``tests/test_identify.py::test_nmpc_with_the_identified_set_performs_like_the_oracle`` asserts <= 5 %).
 
@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     identified = idn.identified_set(result, truth, "identified", "noisy log")
     print("identified vs truth: " + ", ".join(f"{n} {result.values[n] / getattr(truth, n) - 1:+.1%}"
                                               for n in coefficients.HYDRODYNAMIC_NAMES))
-    env = gym.make("auv_env/StationKeeping-v1", coefficients=truth)
+    env = gym.make("auv_env/StationKeeping-v2", coefficients=truth)
     scores = {}
     for label, model in (("identified", identified), ("oracle", truth)):
         rows = run_episodes(MPCController(env, coefficients=model), env, episodes=args.episodes, seed=100)["rows"]

@@ -250,7 +250,7 @@ def test_nmpc_with_the_identified_set_performs_like_the_oracle():
     noisy = idn.add_navigation_noise(log, np.random.default_rng(7))
     identified = idn.identified_set(idn.output_error(noisy, truth, start=coefficients.load("hong2022")), truth,
                                     "identified", "noisy log")
-    env = gym.make("auv_env/StationKeeping-v1", coefficients=truth)
+    env = gym.make("auv_env/StationKeeping-v2", coefficients=truth)
     scores = {}
     for label, model in (("identified", identified), ("oracle", truth)):
         rows = run_episodes(MPCController(env, coefficients=model), env, episodes=3, seed=100)["rows"]
