@@ -1194,6 +1194,18 @@ class MPCController(Controller):
         forces = x_aug[8: 8 + self.nmpc.n_thr].tolist() if self.nmpc.lag else commanded
         return np.asarray(tm.wrench(FLOAT_OPS, tm.respond(FLOAT_OPS, forces, commanded)[0]), dtype=float)
 
+
+    def _fallback_level(self) -> int:
+        """The log level of a fallback: WARNING for the first (since ``stats`` were reset), DEBUG after it.
+
+        Every fallback is counted in ``stats``; a hard scenario can fail thousands of solves, and a line each
+        drowned the output.
+        """
+        first = self.stats["fallback_plan"] + self.stats["fallback_safe"] == 1
+        if first:
+            log.warning("MPC: a solve failed or was late; falling back (counted in controller.stats; later "
+                        "fallbacks are logged at DEBUG)")
+        return logging.WARNING if first else logging.DEBUG
     def wrench(self, index: int, view: PlantView) -> np.ndarray:
         """Solve the OCP from the current state; return the first planned wrench (or a fallback)."""
         nmpc, mem = self.nmpc, self._memory[index]
@@ -1235,13 +1247,14 @@ class MPCController(Controller):
                 mem["plan_index"] += 1
                 u = mem["plan"][mem["plan_index"]]
                 self.stats["fallback_plan"] += 1
-                log.warning("MPC solve %s (%.1f ms): using the shifted previous plan",
-                            "failed" if not ok else "late", elapsed * 1e3)
+                log.log(self._fallback_level(), "MPC solve %s (%.1f ms): using the shifted previous plan",
+                        "failed" if not ok else "late", elapsed * 1e3)
             else:
                 c = ModelParameters(*mem["theta"])
                 u = np.array([0.0, -c.net_weight / float(self.simulation.layout.wrench_limits[0][1]), 0.0])
                 self.stats["fallback_safe"] += 1
-                log.warning("MPC solve %s and no plan left: safe action", "failed" if not ok else "late")
+                log.log(self._fallback_level(), "MPC solve %s and no plan left: safe action",
+                        "failed" if not ok else "late")
         u = np.clip(u, -1.0, 1.0)
         mem["tau_prev"] = self._mean_wrench(x_aug, u) if mem["rls"] is not None else None
         mem["u_prev"] = u

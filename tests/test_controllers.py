@@ -75,11 +75,15 @@ def test_pid_depth_heading_and_station_keeping():
     assert not any(m["failed"] for m in metrics) and np.mean([m["rms_distance"] for m in metrics]) < 3.0
 
 
-def test_injected_solver_failures_are_reported_not_raised():
+def test_injected_solver_failures_are_reported_not_raised(caplog):
     env = auv_env.make("auv_env/Waypoint-v1", max_episode_steps=20)
     mpc = MPCController(env, depth_bounds=(-3.0, -2.0), jit=False, max_iter=5)  # above the surface: infeasible
-    metrics = _episodes(env, mpc, [0])
-    assert mpc.stats["failures"] > 0 and mpc.stats["fallback_safe"] > 0
+    with caplog.at_level("DEBUG", logger="agents.mpc"):
+        metrics = _episodes(env, mpc, [0])
+    assert mpc.stats["failures"] > 1 and mpc.stats["fallback_safe"] > 0
+    fallbacks = [r for r in caplog.records if "falling back" in r.getMessage() or "MPC solve" in r.getMessage()]
+    warned = [r for r in fallbacks if r.levelname == "WARNING"]
+    assert len(warned) == 2 and len(fallbacks) == mpc.stats["fallback_plan"] + mpc.stats["fallback_safe"] + 1
     assert metrics[0]["duration"] > 0
     env = auv_env.make("auv_env/Waypoint-v1", max_episode_steps=15)
     ipopt = MPCController(env, solver="ipopt", max_iter=0)
