@@ -514,15 +514,22 @@ _compose_doc(
     to new targets: depth +/-5 m, heading +/-1.6 rad, speed U(0.3, 0.9) m/s. Reference values are in
     ``env.reference``; ``task.references(ops, ref, t)`` evaluates them at any time.
     """,
-    rewards="""Per step, in [0, 1]: ``(exp(-(e_z/0.5)^2) + exp(-(e_psi/0.2)^2) + exp(-(e_u/0.1)^2)) / 3`` with
-    errors in m, rad and m/s.""",
+    rewards="""Per step (v2): ``(exp(-(e_z/0.5)^2) + exp(-(e_psi/0.2)^2) + exp(-(e_u/0.1)^2)) / 3
+    + 0.5 exp(-|e_z|/2)`` with errors in m, rad and m/s: the Gaussian depth score is flat beyond ~1 m while the
+    reference steps by up to 5 m, so the dense approach score guides the depth from afar (v1: without it).""",
     starting="Depth U(5, 20) m, heading U(-pi, pi), surge speed U(0.3, 0.9) m/s (the first reference values).",
     episode_end="""No success termination; success at the end means no failure, RMS depth error below 1.5 m and
     RMS heading error below 0.35 rad.""",
     arguments="``n_segments``, ``segment_duration``, ``blend_time``, ``smooth_probability``, ``depth_range``, "
               "``depth_limits``, ``max_depth_change``, ``max_heading_change``, ``speed_range``, "
               "``depth_tolerance``, ``heading_tolerance``, ``speed_tolerance``, ``success_rms_depth``, "
-              "``success_rms_heading``.",
+              "``success_rms_heading``, ``approach_weight``, ``approach_scale``.",
+    version_history="""
+    * v2: the reward (v1 trained PPO to 20 % success in 1M steps, RMS depth 2.3 m: the Gaussian depth score gave no
+      gradient beyond ~1 m of the up-to-5 m reference steps): a dense approach score ``0.5 exp(-|e_z|/2)`` is added.
+      Dynamics, observations, success criteria and the scenario levels are unchanged, so model-based controllers
+      score the same on v1 and v2. v1 stays registered (``approach_weight=0``).
+""",
 )
 _compose_doc(
     StationKeepingEnv,

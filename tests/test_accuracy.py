@@ -18,7 +18,7 @@ from auv_env.core import DIVERGED_PENALTY
 from auv_env.ops import FLOAT_OPS
 from auv_env.physics import dynamics
 
-IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v1", "auv_env/StationKeeping-v1")
+IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v2", "auv_env/StationKeeping-v2")
 #: The strongest settings the environments accept that the accuracy claim covers (constant inputs over a step).
 STRESS = {"perturbation": 0.5, "current": {"kind": "constant", "speed": [0.7, 1.0]},
           "disturbance": {"kind": "constant", "low": -40.0, "high": 40.0}}
@@ -37,7 +37,7 @@ def _velocity_error(step, reference):
 
 def test_issue_reproduction_no_divergence():
     """perturbation 0.5, seed 28, constant [1, 0, 1]: the yaw rate ran away to 1e55 and NaN left the env."""
-    env = gym.make("auv_env/DepthHeading-v1", perturbation=0.5)
+    env = gym.make("auv_env/DepthHeading-v2", perturbation=0.5)
     env.reset(seed=28)
     for _ in range(600):
         obs, reward, terminated, truncated, info = env.step(np.array([1.0, 0.0, 1.0], dtype=np.float32))
@@ -151,7 +151,7 @@ def _force_divergence(monkeypatch):
 
 def test_divergence_guard_single_env(monkeypatch):
     _force_divergence(monkeypatch)
-    env = gym.make("auv_env/DepthHeading-v1", perturbation=0.5)
+    env = gym.make("auv_env/DepthHeading-v2", perturbation=0.5)
     env.reset(seed=28)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -171,7 +171,7 @@ def test_divergence_guard_single_env(monkeypatch):
 def test_divergence_guard_vector_env(monkeypatch):
     _force_divergence(monkeypatch)
     n = 4
-    venv = gym.make_vec("auv_env/DepthHeading-v1", num_envs=n, vectorization_mode="vector_entry_point",
+    venv = gym.make_vec("auv_env/DepthHeading-v2", num_envs=n, vectorization_mode="vector_entry_point",
                         perturbation=0.5)
     venv.reset(seed=28)
     diverged = np.zeros(n, dtype=bool)
@@ -243,7 +243,7 @@ def test_v0_ids_keep_the_legacy_fixed_step_integrator():
 @pytest.mark.parametrize("stress", [STRESS, {"scenario": "hard"}], ids=["strongest", "hard-with-waves"])
 def test_large_vector_batch_equals_single_envs(stress):
     """More vehicles than the float tail (16): the array path that drops finished rows, with and without waves."""
-    n, seed, env_id = 40, 21, "auv_env/DepthHeading-v1"
+    n, seed, env_id = 40, 21, "auv_env/DepthHeading-v2"
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **stress)
     singles = [gym.make(env_id, **stress) for _ in range(n)]
     venv.reset(seed=seed)

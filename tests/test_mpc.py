@@ -188,7 +188,7 @@ def test_rls_skips_steps_without_excitation():
 
 def test_delay_compensation_predicts_through_pending_actions():
     """With a 3-step action delay, predicting through the pending actions tracks depth and heading better."""
-    env = auv_env.make("auv_env/DepthHeading-v1", delay=3, disturbance=None, max_episode_steps=200)
+    env = auv_env.make("auv_env/DepthHeading-v2", delay=3, disturbance=None, max_episode_steps=200)
     scores = {}
     for compensate in (True, False):
         mpc = MPCController(env, delay_compensation=compensate)
@@ -198,7 +198,7 @@ def test_delay_compensation_predicts_through_pending_actions():
 
 
 def test_adaptive_mpc_runs_and_updates_parameters():
-    env = auv_env.make("auv_env/DepthHeading-v1", perturbation=0.3, disturbance=None, max_episode_steps=150)
+    env = auv_env.make("auv_env/DepthHeading-v2", perturbation=0.3, disturbance=None, max_episode_steps=150)
     mpc = MPCController(env, adaptive=True)
     _run(env, mpc, seed=0)
     assert mpc.stats["failures"] == 0

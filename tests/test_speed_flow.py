@@ -90,7 +90,7 @@ def test_uniform_flow_is_evaluated_twice_per_substep_and_carries_across_calls():
 def test_both_ends_of_the_step_flow_at_once_equal_two_evaluations():
     """core.Simulation._step_flow on a batch evaluates both ends on (2, N) arrays: bit for bit the two evaluations
     on (N,) arrays, and each vehicle's own on floats (to round-off: numpy's exp is not libm's)."""
-    venv = gym.make_vec("auv_env/DepthHeading-v1", num_envs=N, vectorization_mode="vector_entry_point",
+    venv = gym.make_vec("auv_env/DepthHeading-v2", num_envs=N, vectorization_mode="vector_entry_point",
                         scenario="hard")
     venv.reset(seed=4)
     for _ in range(3):

@@ -286,8 +286,8 @@ def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     capsys.readouterr()
     assert main([*args, "--out", str(out), "--resume"]) == 0
     assert "nothing to do" in capsys.readouterr().out and len(_rows(out)) == 12
-    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v1"]}],  # 14 observations, not 15
-           "envs": ["auv_env/Waypoint-v1", "auv_env/DepthHeading-v1"], "max_episode_steps": 5}
+    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v2"]}],  # 14 observations, not 15
+           "envs": ["auv_env/Waypoint-v1", "auv_env/DepthHeading-v2"], "max_episode_steps": 5}
     with pytest.raises(StudyError, match="cannot act on this env"):
         run_study(study_from_dict(bad), tmp_path / "bad", progress=False)
     assert not (tmp_path / "bad").exists()

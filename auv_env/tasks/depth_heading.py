@@ -44,6 +44,9 @@ class DepthHeadingTask(Task):
         depth_tolerance: Depth error scale of the reward (m).
         heading_tolerance: Heading error scale of the reward (rad).
         speed_tolerance: Speed error scale of the reward (m/s).
+        approach_weight: Weight of a dense depth score ``exp(-|e_z| / approach_scale)`` added to the reward: the
+            Gaussian depth score is flat beyond ~1 m, and reference steps are up to 5 m (0: none, the v1 reward).
+        approach_scale: Depth error scale of the approach score (m).
         success_rms_depth: Episode success needs an RMS depth error below this (m). Depth steps of up to 5 m at
             the 0.48 m/s the heave thrusters allow already cost about 1 m RMS, hence 1.5 m.
         success_rms_heading: ... and an RMS heading error below this (rad).
@@ -66,7 +69,8 @@ class DepthHeadingTask(Task):
                  depth_limits: Sequence[float] = (2.0, 40.0), max_depth_change: float = 5.0,
                  max_heading_change: float = 1.6, speed_range: Sequence[float] = (0.3, 0.9),
                  depth_tolerance: float = 0.5, heading_tolerance: float = 0.2, speed_tolerance: float = 0.1,
-                 success_rms_depth: float = 1.5, success_rms_heading: float = 0.35) -> None:
+                 success_rms_depth: float = 1.5, success_rms_heading: float = 0.35, approach_weight: float = 0.5,
+                 approach_scale: float = 2.0) -> None:
         owner = "DepthHeading"
         if not (isinstance(n_segments, int) and n_segments >= 1):
             raise ValueError(f"{owner}: n_segments must be an integer >= 1, got {n_segments!r}")
@@ -74,7 +78,11 @@ class DepthHeadingTask(Task):
                        max_depth_change=max_depth_change, max_heading_change=max_heading_change,
                        depth_tolerance=depth_tolerance, heading_tolerance=heading_tolerance,
                        speed_tolerance=speed_tolerance, success_rms_depth=success_rms_depth,
-                       success_rms_heading=success_rms_heading)
+                       success_rms_heading=success_rms_heading, approach_scale=approach_scale)
+        if isinstance(approach_weight, bool) or not (isinstance(approach_weight, (int, float))
+                                                     and math.isfinite(approach_weight) and approach_weight >= 0):
+            raise ValueError(f"{owner}: approach_weight must be a non-negative number, got {approach_weight!r}")
+        self.approach_weight, self.approach_scale = float(approach_weight), float(approach_scale)
         if not 0.0 <= smooth_probability <= 1.0:
             raise ValueError(f"{owner}: smooth_probability must lie in [0, 1], got {smooth_probability!r}")
         self.n_segments = n_segments
@@ -123,13 +131,19 @@ class DepthHeadingTask(Task):
 
     def evaluate(self, ops: Any, ref: Mapping[str, Any], prog: Mapping[str, Any], s: Sequence[Any],
                  t: Any) -> TaskStep:
-        """Reward: mean of three Gaussian-shaped scores of the depth, heading and speed errors, in [0, 1]."""
+        """Reward: the mean of Gaussian scores of the depth, heading and speed errors, plus the approach score.
+
+        ``(exp(-(e_z/depth_tolerance)^2) + exp(-(e_psi/heading_tolerance)^2) + exp(-(e_u/speed_tolerance)^2)) / 3
+        + approach_weight exp(-|e_z| / approach_scale)``.
+        """
         z_ref, psi_ref, u_ref = self.references(ops, ref, t)
         e_z = z_ref - s[2]
         e_psi = wrap_angle(psi_ref - s[3])
         e_u = u_ref - s[4]
         reward = (ops.exp(-(e_z / self.depth_tolerance) ** 2) + ops.exp(-(e_psi / self.heading_tolerance) ** 2)
                   + ops.exp(-(e_u / self.speed_tolerance) ** 2)) / 3.0
+        if self.approach_weight:
+            reward = reward + self.approach_weight * ops.exp(-ops.abs(e_z) / self.approach_scale)
         obs = [
             ops.clip(e_z / 5.0, -_CLIP, _CLIP),
             ops.sin(e_psi),

@@ -1,4 +1,4 @@
-"""StationKeeping-v2's reward, and v1 kept reproducible (same dynamics, the v1 reward)."""
+"""The v2 rewards of StationKeeping and DepthHeading, and their v1 kept reproducible (same dynamics, v1 reward)."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import pytest
 
 import auv_env
 from auv_env.ops import FloatOps
+from auv_env.tasks.depth_heading import DepthHeadingTask
 from auv_env.tasks.station_keeping import StationKeepingTask
 
 REF = {"target_x": 0.0, "target_y": 0.0, "target_z": 10.0, "target_psi": 0.3}
@@ -45,11 +46,12 @@ def test_far_from_station_the_v2_reward_still_points_home() -> None:
     assert _reward(v1, *far) - _reward(v1, 4.0, 0.0, 10.0, 0.3 + math.pi / 2) == pytest.approx(0.25, rel=1e-3)
 
 
-def test_v1_and_v2_differ_only_in_the_reward() -> None:
+@pytest.mark.parametrize("task", ["StationKeeping", "DepthHeading"])
+def test_v1_and_v2_differ_only_in_the_reward(task: str) -> None:
     rng = np.random.default_rng(3)
     actions = rng.uniform(-1.0, 1.0, (60, 3)).astype(np.float32)
     runs = {}
-    for env_id in ("auv_env/StationKeeping-v1", "auv_env/StationKeeping-v2"):
+    for env_id in (f"auv_env/{task}-v1", f"auv_env/{task}-v2"):
         with pytest.warns(DeprecationWarning) if env_id.endswith("v1") else contextlib.nullcontext():
             env = gym.make(env_id)
         obs, _ = env.reset(seed=11)
@@ -74,3 +76,18 @@ def test_reward_options_are_checked() -> None:
     with pytest.raises(ValueError, match="approach_scale"):
         StationKeepingTask(approach_scale=0.0)
 
+
+
+@pytest.mark.parametrize(("e_z", "e_psi", "e_u"), [(0.0, 0.0, 0.0), (0.7, -0.1, 0.05), (-4.0, 1.0, 0.3)])
+def test_depth_heading_v2_reward_closed_form(e_z: float, e_psi: float, e_u: float) -> None:
+    task, v1 = DepthHeadingTask(), DepthHeadingTask(**auv_env.DEPTH_HEADING_V1_REWARD)
+    rng = np.random.default_rng(0)
+    _, ref = task.sample(rng)
+    z_ref, psi_ref, u_ref = task.references(FloatOps, ref, 1.0)
+    state = (0.0, 0.0, z_ref - e_z, psi_ref - e_psi, u_ref - e_u, 0.0, 0.0, 0.0)
+    gaussian = (math.exp(-((e_z / 0.5) ** 2)) + math.exp(-((e_psi / 0.2) ** 2)) + math.exp(-((e_u / 0.1) ** 2))) / 3
+    assert float(v1.evaluate(FloatOps, ref, {}, state, 1.0).reward) == pytest.approx(gaussian, rel=1e-12)
+    assert float(task.evaluate(FloatOps, ref, {}, state, 1.0).reward) == pytest.approx(
+        gaussian + 0.5 * math.exp(-abs(e_z) / 2.0), rel=1e-12)
+    with pytest.raises(ValueError, match="approach_weight"):
+        DepthHeadingTask(approach_weight=True)
