@@ -328,3 +328,27 @@ def test_controllers_are_built_once_per_worker():
     second = runner.run_task(dict(task, episode=1, seed=task["seed"] + 1, key=(*task["key"][:5], 1)))
     assert len(runner._CACHE) == 1 and runner._CACHE[runner._cache_key(task)][1] is controller
     assert first["row"]["seed"] == task["seed"] and second["row"]["seed"] == task["seed"] + 1
+
+
+def test_a_copied_study_folder_resumes_from_another_checkout(tmp_path):
+    """The hash uses policy paths relative to the study file, so a committed study resumes in a fresh clone."""
+    import shutil
+
+    first = tmp_path / "checkout_a"
+    (first / "studies").mkdir(parents=True)
+    (first / "runs").mkdir()
+    make_run_folder(first / "runs" / "ppo")
+    spec = {"name": "moved", "episodes": 1, "max_episode_steps": 5, "envs": ["auv_env/Waypoint-v1"],
+            "controllers": ["pid", {"name": "ppo", "path": "../runs/ppo"}]}
+    (first / "studies" / "moved.yaml").write_text(yaml.safe_dump(spec))
+    study_a = load_study(first / "studies" / "moved.yaml")
+    run_study(study_a, first / "out", workers=1, progress=False, log=lambda _: None)
+    second = tmp_path / "checkout_b"
+    shutil.copytree(first, second)
+    study_b = load_study(second / "studies" / "moved.yaml")
+    assert study_b.controllers[1].path.startswith(str(second)) and study_b.hash == study_a.hash
+    counts = run_study(study_b, second / "out", workers=1, resume=True, progress=False, log=lambda _: None)
+    assert counts["ran"] == 0 and counts["stored_before"] == 2
+    spec["controllers"][1]["path"] = "../runs/ppo/model_final.zip"  # another policy is another study
+    (second / "studies" / "moved.yaml").write_text(yaml.safe_dump(spec))
+    assert load_study(second / "studies" / "moved.yaml").hash != study_a.hash

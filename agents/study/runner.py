@@ -262,5 +262,6 @@ def describe_counts(counts: dict[str, Any]) -> str:
     """One line for the end of a run (with the episode rate, what the scaling measurement reads)."""
     share = counts["ran"] / counts["total"] if counts["total"] else math.nan
     rate = counts["ran"] / counts["seconds"] if counts.get("seconds") else math.nan
-    return (f"{counts['ran']} episodes run ({share:.0%} of {counts['total']}) in {counts.get('seconds', 0):.1f} s "
-            f"= {rate:.2f} episodes/s; {counts['stored_before']} were already stored")
+    speed = f" = {rate:.2f} episodes/s" if counts["ran"] and math.isfinite(rate) else ""
+    return (f"{counts['ran']} episodes run ({share:.0%} of {counts['total']}) in {counts.get('seconds', 0):.1f} s"
+            f"{speed}; {counts['stored_before']} were already stored")

@@ -46,6 +46,7 @@ import hashlib
 import inspect
 import json
 import math
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -156,17 +157,28 @@ class Study:
     oracle: str | None = None
     deadline: float | None = None
     description: str = ""
+    #: The folder relative policy paths were resolved against (the study file's); not part of the study's identity.
+    base: str = field(default="", compare=False)
 
     def canonical(self) -> dict[str, Any]:
-        """Plain data with every default filled in (what the store keeps and hashes)."""
+        """Plain data with every default filled in (what the store keeps; policy paths absolute)."""
         data = dataclasses.asdict(self)
+        del data["base"]
         data["schema_version"] = SCHEMA_VERSION
         return json.loads(canonical_json(data))
 
     @property
     def hash(self) -> str:
-        """SHA-256 (16 hex digits) of the canonical form."""
-        return hashlib.sha256(canonical_json(self.canonical()).encode()).hexdigest()[:16]
+        """SHA-256 (16 hex digits) of the canonical form with policy paths relative to :attr:`base`.
+
+        Relative, so that a study folder committed or copied with its repository resumes from another checkout.
+        """
+        data = self.canonical()
+        if self.base:
+            for entry in data["controllers"]:
+                if entry.get("path"):
+                    entry["path"] = os.path.relpath(entry["path"], self.base)
+        return hashlib.sha256(canonical_json(data).encode()).hexdigest()[:16]
 
     def cells(self) -> list[Cell]:
         """Every cell, controller-innermost so a cell's controllers run on the same plants back to back."""
@@ -481,7 +493,8 @@ def _study(data: Any, base: Path) -> Study:
         raise StudyError(f"oracle: {oracle!r} is not a controller of this study ({names})")
     return Study(name=name, episodes=episodes, seed=seed, controllers=controllers, envs=envs, scenarios=scenarios,
                  sweeps=sweeps, compare=tuple(compare), oracle=oracle,
-                 deadline=None if deadline is None else float(deadline), description=description)
+                 deadline=None if deadline is None else float(deadline), description=description,
+                 base=str(base.resolve()))
 
 
 def load_study(path: str | Path) -> Study:
