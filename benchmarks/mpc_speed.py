@@ -150,9 +150,14 @@ class CostRecorder:
         return action, state
 
 
+
+def _env_id(task: str) -> str:
+    """The current id of a task (``Waypoint`` -> ``auv_env/Waypoint-v1``)."""
+    return next(env_id for env_id in auv_env.ENV_IDS if env_id.split("/")[1].split("-v")[0] == task)
+
 def closed_loop(task: str, steps: int, horizon: int, route: str, episodes: int, seed: int) -> dict[str, Any]:
     """Run the episodes of one task / horizon / route; timing, success and closed-loop cost."""
-    env = auv_env.make(f"auv_env/{task}-v1", max_episode_steps=steps)
+    env = auv_env.make(_env_id(task), max_episode_steps=steps)
     start = time.perf_counter()
     controller = DoMPCController(env, horizon) if route == "do-mpc" else MPCController(
         env, horizon=horizon, **ROUTES[route])
@@ -205,7 +210,7 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
 
     from agents.mpc import BufferCall, compiled_library
 
-    env = auv_env.make(f"auv_env/{task}-v1", max_episode_steps=steps)
+    env = auv_env.make(_env_id(task), max_episode_steps=steps)
     controller = MPCController(env, horizon=horizon, **ROUTES[route])
     nmpc, timer = controller.nmpc, PartTimer()
     for owner, attribute, part in ((controller, "stage_references", "refs"), (nmpc, "parameters", "params"),
