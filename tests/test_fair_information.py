@@ -120,22 +120,21 @@ def test_one_filter_per_sub_env_vector_and_dummy_vec_env_match_single_envs():
     vctrl = LOSPIDController(venv)
     assert len({id(v.filter) for v in vctrl.views}) == n
     obs, _ = venv.reset(seed=10)
-    vec_actions = []
-    for _ in range(steps):
-        actions, _ = vctrl.predict(obs)
-        vec_actions.append(actions)
-        obs, *_ = venv.step(actions)
-    np.testing.assert_array_equal(np.stack(vec_actions, axis=1), np.stack(single_actions))
+    np.testing.assert_array_equal(_vector_actions(venv, vctrl, obs, steps), np.stack(single_actions))
     dummy = DummyVecEnv([lambda: gym.make(WAYPOINT, navigation="hard") for _ in range(n)])
     dctrl = LOSPIDController(dummy)
     dummy.seed(10)
-    obs = dummy.reset()
-    dummy_actions = []
+    np.testing.assert_array_equal(_vector_actions(dummy, dctrl, dummy.reset(), steps), np.stack(single_actions))
+
+
+def _vector_actions(venv, controller, obs, steps):
+    """The controller's actions over ``steps`` steps of a vector env, (n_envs, steps, 3)."""
+    actions = []
     for _ in range(steps):
-        actions, _ = dctrl.predict(obs)
-        dummy_actions.append(actions)
-        obs, *_ = dummy.step(actions)
-    np.testing.assert_array_equal(np.stack(dummy_actions, axis=1), np.stack(single_actions))
+        action, _ = controller.predict(obs)
+        actions.append(action)
+        obs, *_ = venv.step(action)
+    return np.stack(actions, axis=1)
 
 
 def test_filter_resets_each_episode():
