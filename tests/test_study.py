@@ -286,8 +286,8 @@ def test_policies_run_on_their_task_and_the_file_less_form(tmp_path, capsys):
     capsys.readouterr()
     assert main([*args, "--out", str(out), "--resume"]) == 0
     assert "nothing to do" in capsys.readouterr().out and len(_rows(out)) == 12
-    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v2"]}],  # 14 observations, not 15
-           "envs": ["auv_env/Waypoint-v1", "auv_env/DepthHeading-v2"], "max_episode_steps": 5}
+    bad = {"controllers": [{"path": str(run), "envs": ["DepthHeading-v3"]}],  # 14 observations, not 15
+           "envs": ["auv_env/Waypoint-v1", "auv_env/DepthHeading-v3"], "max_episode_steps": 5}
     with pytest.raises(StudyError, match="cannot act on this env"):
         run_study(study_from_dict(bad), tmp_path / "bad", progress=False)
     assert not (tmp_path / "bad").exists()
@@ -352,3 +352,18 @@ def test_a_copied_study_folder_resumes_from_another_checkout(tmp_path):
     spec["controllers"][1]["path"] = "../runs/ppo/model_final.zip"  # another policy is another study
     (second / "studies" / "moved.yaml").write_text(yaml.safe_dump(spec))
     assert load_study(second / "studies" / "moved.yaml").hash != study_a.hash
+
+
+def test_controller_styles_group_training_seeds():
+    from agents.study.report import controller_styles
+
+    names = ["nmpc", "nmpc-oracle", "los-pid"] + [f"ppo-{v}.Waypoint.s{k}" for v in ("nominal", "rand", "moderate")
+                                                  for k in range(5)]
+    styles = controller_styles(names)
+    assert len({styles[n][0] for n in names}) == 6  # one colour per family: 3 model-based, 3 RL variants
+    assert {styles[f"ppo-rand.Waypoint.s{k}"][0] for k in range(5)} == {styles["ppo-rand.Waypoint.s0"][0]}
+    labels = [styles[n][1] for n in names]
+    assert labels[:3] == ["nmpc", "nmpc-oracle", "los-pid"]
+    assert labels.count("_nolegend_") == 12 and "ppo-moderate (5 runs)" in labels
+    many = controller_styles([f"c{i}" for i in range(14)])  # beyond tab10: still distinct
+    assert len({c for c, _ in many.values()}) == 14

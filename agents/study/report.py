@@ -162,6 +162,30 @@ def _plt() -> Any:
     return plt
 
 
+def controller_styles(controllers: list[str]) -> dict[str, tuple[Any, str]]:
+    """One colour per controller family and the legend label of each controller (figures stay readable).
+
+    The family is the name before the first ``.`` (``ppo-nominal.Waypoint.s3`` -> ``ppo-nominal``: the training
+    seeds of one RL variant); its members share the colour and only the first carries the label
+    ``family (n runs)``, the others ``_nolegend_``. tab10 up to 10 families, tab20 beyond (colours repeat only
+    past 20 families).
+    """
+    families: dict[str, list[str]] = {}
+    for ctrl in controllers:
+        families.setdefault(ctrl.split(".", 1)[0], []).append(ctrl)
+    try:
+        cmap = _plt().get_cmap("tab10" if len(families) <= 10 else "tab20")
+        palette = [cmap(i % cmap.N) for i in range(len(families))]
+    except ImportError:  # no matplotlib: the labels still hold
+        palette = [None] * len(families)
+    styles = {}
+    for colour, (family, members) in zip(palette, families.items()):
+        for i, ctrl in enumerate(members):
+            label = ctrl if len(members) == 1 else (f"{family} ({len(members)} runs)" if i == 0 else "_nolegend_")
+            styles[ctrl] = (colour, label)
+    return styles
+
+
 def _cell_stats(rows: list[dict[str, Any]], metrics: list[str], n_resamples: int) -> dict[str, Any]:
     n = len(rows)
     k = int(sum(float(r["success"]) >= 0.5 for r in rows))
@@ -233,6 +257,7 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
         if plt is not None:
             fig, ax = plt.subplots(1, 2, figsize=(11, 4))
             width = 0.8 / max(len(controllers), 1)
+            styles = controller_styles(controllers)
             for j, ctrl in enumerate(controllers):
                 xs, succ, err, lo, hi, slo, shi = [], [], [], [], [], [], []
                 for i, scenario in enumerate(scenarios):
@@ -247,8 +272,9 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
                     err.append(p)
                     lo.append(p - low if np.isfinite(low) else 0.0)
                     hi.append(high - p if np.isfinite(high) else 0.0)
-                ax[0].bar(xs, succ, width, yerr=[slo, shi], label=ctrl, capsize=2)
-                ax[1].bar(xs, err, width, yerr=[lo, hi], label=ctrl, capsize=2)
+                colour, label = styles[ctrl]
+                ax[0].bar(xs, succ, width, yerr=[slo, shi], label=label, color=colour, capsize=2)
+                ax[1].bar(xs, err, width, yerr=[lo, hi], label=label, color=colour, capsize=2)
             for a, title in zip(ax, ("success (Wilson 95 %)", f"{metrics[0]} IQM (bootstrap 95 %)")):
                 a.set_xticks(range(len(scenarios)), scenarios)
                 a.set_title(title)
@@ -325,15 +351,23 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
             lines += ["", f"Cells: success rate, {metric} IQM.", ""]
             if plt is not None and curves:
                 fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+                styles = controller_styles(list(curves))
                 for ctrl, curve in curves.items():
+                    colour, label = styles[ctrl]
+                    # a family of runs (training seeds) draws thin lines and no bands: its spread is the seeds'
+                    single = label == ctrl
+                    line = {"marker": "o", "color": colour, "label": label, "lw": 1.5 if single else 0.9,
+                            "ms": 4 if single else 2.5, "alpha": 1.0 if single else 0.7}
                     x = [json.loads(v) for v, _ in curve] if numeric else list(range(len(curve)))
                     s = [c["success"] for _, c in curve]
-                    ax[0].plot(x, s, marker="o", label=ctrl)
-                    ax[0].fill_between(x, [c["success_ci"][0] for _, c in curve],
-                                       [c["success_ci"][1] for _, c in curve], alpha=0.2)
+                    ax[0].plot(x, s, **line)
                     m = [c[metric] for _, c in curve]
-                    ax[1].plot(x, [p for p, _, _ in m], marker="o", label=ctrl)
-                    ax[1].fill_between(x, [lo for _, lo, _ in m], [hi for _, _, hi in m], alpha=0.2)
+                    ax[1].plot(x, [p for p, _, _ in m], **line)
+                    if single:
+                        ax[0].fill_between(x, [c["success_ci"][0] for _, c in curve],
+                                           [c["success_ci"][1] for _, c in curve], color=colour, alpha=0.2)
+                        ax[1].fill_between(x, [lo for _, lo, _ in m], [hi for _, _, hi in m], color=colour,
+                                           alpha=0.2)
                 ax[0].axhline(BREAK_SUCCESS, color="grey", lw=0.8, ls="--")
                 ax[0].set(xlabel=sweep["stressor"], ylabel="success rate", ylim=(0, 1.05))
                 ax[1].set(xlabel=sweep["stressor"], ylabel=f"{metric} (IQM)")
