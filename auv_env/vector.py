@@ -34,6 +34,7 @@ from auv_env.physics import dynamics
 from auv_env.sensing import MEASUREMENT_NAMES
 from coefficients import CoefficientSet
 
+_FAILURE_ARRAY = np.array(FAILURE_NAMES, dtype=object)
 _SIM_FIELDS = ("path_length", "control_energy", "thruster_energy", "saturated_time", "reached", "failed", "failure",
                "time_to_goal", "t", "steps")
 
@@ -356,8 +357,8 @@ class AUVVectorEnv(VectorEnv):
         done = terminated | truncated
         failed_now = terminated & np.asarray(st.failed, dtype=bool)
         if failed_now.any():
-            info["failure"] = np.array([FAILURE_NAMES[int(c)] if f else "" for c, f in zip(st.failure, failed_now)],
-                                       dtype=object)
+            # the names by one lookup (FAILURE_NAMES[0] is ""): a Python loop over all N rows cost ~1 ms a step
+            info["failure"] = _FAILURE_ARRAY[np.where(failed_now, st.failure, 0).astype(np.intp)]
             info["_failure"] = failed_now
         if done.any():
             metrics = sim.episode_metrics(ops, st)
@@ -374,8 +375,10 @@ class AUVVectorEnv(VectorEnv):
                 self._write_episode(i, sim.sample_episode(self._rngs[i], self._override))
             fresh = self._observation_array(sim.initial_observation(ops, st, self._ref))
             obs[to_reset] = fresh[to_reset]
-            info["coefficients"] = np.array([ep.coefficients if r else None
-                                             for ep, r in zip(self._episodes, to_reset)], dtype=object)
+            coefficients = np.full(self.num_envs, None, dtype=object)  # filled on the reset rows only
+            for i in np.flatnonzero(to_reset).tolist():
+                coefficients[i] = self._episodes[i].coefficients
+            info["coefficients"] = coefficients
             info["_coefficients"] = to_reset.copy()
             if mode == AutoresetMode.NEXT_STEP:
                 reward[to_reset] = 0.0

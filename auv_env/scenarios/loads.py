@@ -43,8 +43,8 @@ class Loads:
     def sample(self, rng: np.random.Generator, authority: tuple[float, float, float]) -> tuple[float, float, float]:
         """``(L_X, L_Z, L_N)`` in (N, N, N m) for one episode: three draws from ``rng`` (surge, heave, yaw)."""
         out = []
-        for fraction, limit in zip((self.surge, self.heave, self.yaw), authority):
-            u = float(rng.uniform(-1.0, 1.0))
+        draws = rng.uniform(-1.0, 1.0, 3).tolist()  # the same numbers as three scalar draws, in one call
+        for fraction, limit, u in zip((self.surge, self.heave, self.yaw), authority, draws):
             if self.distribution == "bounds":
                 u = 1.0 if u >= 0.0 else -1.0
             out.append(u * fraction * float(limit))

@@ -81,9 +81,16 @@ class Mismatch:
     def sample(self, plant: CoefficientSet, rng: np.random.Generator) -> tuple[CoefficientSet, float]:
         """The mismatched plant and the thrust gain (1.0 unless ``thrust_gain``), drawn only from ``rng``."""
         last = ""
+        names = self.names
+        log_k = math.log(self.k)
+        base = [getattr(plant, name) for name in names]
+        count = len(names) + self.thrust_gain
         for _ in range(self.max_tries):
-            values = {name: getattr(plant, name) * self.factor(rng) for name in self.names}
-            gain = self.factor(rng) if self.thrust_gain else 1.0
+            # One draw of all the factors: the same numbers, in the same order, as one factor() call per name (the
+            # generator fills an array draw by draw), at a fraction of the per-call cost of a reset.
+            factors = [math.exp(u) for u in rng.uniform(-log_k, log_k, count).tolist()]
+            values = {name: value * f for name, value, f in zip(names, base, factors)}
+            gain = factors[-1] if self.thrust_gain else 1.0
             try:
                 return plant.with_values(name=f"{plant.name}~mismatch", **values), gain
             except CoefficientError as exc:
