@@ -91,9 +91,19 @@ DIRECT_HPIPM_TOLERANCE = 1e-6
 #: Stages per block of the direct HPIPM route's partial condensing (HPIPM's own): the Riccati recursion then runs on
 #: ceil(N / 4) stages of 12 controls, closer to the 15 states (cheaper per IPM iteration: 1.1-1.5x measured).
 DIRECT_HPIPM_BLOCK = 4
+#: Environment variable naming an HPIPM build to call instead of the CasADi wheel's: a folder with ``lib/libhpipm.so``
+#: (and its ``lib/libblasfeo.so``) and the HPIPM headers in ``include/hpipm/include`` or ``include`` - an acados
+#: installation's layout. The wheel's BLASFEO is its generic C target; one built for the CPU makes the QP faster
+#: (X64_INTEL_HASWELL: 2.7x, README). Either HPIPM API (:attr:`HpipmOcp.PROTOTYPES`) is bound.
+HPIPM_DIR_VARIABLE = "AUV_ENV_HPIPM_DIR"
+#: The linearisation's RK4 sub-steps are the prediction's divided by this (rounded up; see _build_stage_functions).
+JACOBIAN_SUBSTEP_DIVISOR = 4
 #: Smallest step of the real-time iteration's merit check (a full step that raises the merit is halved down to it).
 RTI_MIN_STEP = 0.25
 N_THETA = len(ModelParameters._fields)
+#: The clock of the solve times (``stats["solve_times"]``, ``max_solve_time``): wall time. A benchmark on a shared
+#: machine may set ``time.thread_time`` (CPU time of the solving thread: waiting for a core does not count).
+SOLVE_CLOCK = time.perf_counter
 #: The 12 hydrodynamic coefficients the adaptive MPC estimates (mass, I_z, W and B are known).
 HYDRO_NAMES = HYDRODYNAMIC_NAMES
 
@@ -279,7 +289,7 @@ class NMPC:
         # The linearisation uses a quarter of the sub-steps: with prediction_substeps >= 2 (dt rho)^1.25 a sub-step
         # of the linearisation keeps h rho <= 2 (inside RK4's stability region), and an inexact Jacobian only slows
         # the SQP's contraction - the gaps use the exact prediction, so the fixed point is the NLP's solution.
-        self.jacobian_substeps = max(1, math.ceil(self.substeps / 4))
+        self.jacobian_substeps = max(1, math.ceil(self.substeps / JACOBIAN_SUBSTEP_DIVISOR))
         f_lin = f if self.jacobian_substeps == self.substeps else self._model(x, u, p, self.jacobian_substeps)
         r = self.stage_residuals(x, u, p)
         rt = self.terminal_residuals(x, p)
@@ -370,7 +380,8 @@ class NMPC:
             start += block.numel()
         merit = ca.sum2(cost) + cost_t + MERIT_PENALTY * ca.sum1(ca.sum2(ca.fabs(gaps)))
         packed = ca.vertcat(*[ca.vec(ca.densify(b)) for b in blocks.values()])
-        self.hpipm = HpipmOcp(N, nx, nu, nd, bounded, offsets, start, self.D, self.config.solver_options)
+        self.hpipm_layout = (N, nx, nu, nd, bounded, offsets, start, self.D)  # another HpipmOcp on the same data
+        self.hpipm = HpipmOcp(*self.hpipm_layout, self.config.solver_options)
         library = self._compile(ca.Function("auv_mpc_ocp_data", [x0, X, U, P], [packed, merit]))
         self._ocp_data, self.qp_data = self.qp_data, self._direct_data
         self._inputs = [np.zeros(nx), np.zeros((nx, N), order="F"), np.zeros((nu, N), order="F"),
@@ -651,7 +662,8 @@ class NMPC:
 
     def solve(self, x0: np.ndarray, P: np.ndarray, warm: dict | None) -> tuple[dict, bool, float]:
         """One solve from the augmented state ``x0``; returns (solution with ``U`` (3, N) and ``X``, ok, wall s)."""
-        start = time.perf_counter()
+        clock = SOLVE_CLOCK
+        start = clock()
         try:
             if self.config.solver == "ipopt":
                 sol, ok = self._solve_ipopt(x0, P, warm)
@@ -659,8 +671,8 @@ class NMPC:
                 sol, ok, _ = self._solve_gauss_newton(x0, P, warm)
         except RuntimeError as exc:  # a solver crash is reported as a failure; the caller falls back
             log.warning("MPC solver raised: %s", exc)
-            return {}, False, time.perf_counter() - start
-        return sol, ok, time.perf_counter() - start
+            return {}, False, clock() - start
+        return sol, ok, clock() - start
 
     def shift(self, sol: dict) -> dict:
         """The solution shifted by one stage (last control and last state repeated): the next warm start."""
@@ -706,8 +718,9 @@ class HpipmOcp:
         "tol_ineq": ctypes.c_double, "tol_comp": ctypes.c_double, "alpha_min": ctypes.c_double,
         "reg_prim": ctypes.c_double, "warm_start": ctypes.c_int, "pred_corr": ctypes.c_int,
         "cond_pred_corr": ctypes.c_int, "ric_alg": ctypes.c_int, "split_step": ctypes.c_int}
-    #: The C prototypes this binding is written for (checked against the headers the wheel ships: another HPIPM
-    #: version falls back to CasADi's interface instead of passing arguments in the wrong places).
+    #: The C prototypes this binding is written for, per HPIPM API (checked against the headers next to the library:
+    #: another HPIPM version falls back to CasADi's interface instead of passing arguments in the wrong places).
+    #: ``casadi``: the HPIPM the CasADi 3.8 wheel ships.
     PROTOTYPES: ClassVar[tuple[tuple[str, str], ...]] = (
         ("hpipm_d_ocp_qp.h", "void d_ocp_qp_set_all(double **A, double **B, double **b, double **Q, double **S, "
         "double **R, double **q, double **r, int **idxbx, double **lbx, double **ubx, int **idxbu, double **lbu, "
@@ -724,34 +737,101 @@ class HpipmOcp:
         ("hpipm_d_part_cond.h", "void d_part_cond_qp_expand_sol(struct d_ocp_qp *ocp_qp, struct d_ocp_qp_sol "
          "*part_dense_qp_sol, struct d_ocp_qp_sol *ocp_qp_sol, struct d_part_cond_qp_arg *cond_arg, "
          "struct d_part_cond_qp_ws *cond_ws);"))
+    #: ``acados``: later HPIPM, as acados builds it (soft constraints counted per kind, no ``idxs_rev``; the
+    #: solution's expansion also reads the condensed QP).
+    PROTOTYPES_ACADOS: ClassVar[tuple[tuple[str, str], ...]] = (
+        ("hpipm_d_ocp_qp.h", "void d_ocp_qp_set_all(double **A, double **B, double **b, double **Q, double **S, "
+         "double **R, double **q, double **r, int **idxbx, double **lbx, double **ubx, int **idxbu, double **lbu, "
+         "double **ubu, double **C, double **D, double **lg, double **ug, double **Zl, double **Zu, double **zl, "
+         "double **zu, int **idxs, double **ls, double **us, struct d_ocp_qp *qp);"),
+        ("hpipm_d_ocp_qp_dim.h", "void d_ocp_qp_dim_set_all(int *nx, int *nu, int *nbx, int *nbu, int *ng, "
+         "int *nsbx, int *nsbu, int *nsg, struct d_ocp_qp_dim *dim);"),
+        PROTOTYPES[2], PROTOTYPES[3],
+        ("hpipm_d_part_cond.h", "void d_part_cond_qp_expand_sol(struct d_ocp_qp *ocp_qp, struct d_ocp_qp "
+         "*part_dense_qp, struct d_ocp_qp_sol *part_dense_qp_sol, struct d_ocp_qp_sol *ocp_qp_sol, "
+         "struct d_part_cond_qp_arg *cond_arg, struct d_part_cond_qp_ws *cond_ws);"))
     MODES: ClassVar[dict[str, int]] = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
     _lib: Any = None
+    _api: str = "casadi"
+    _origin: str = ""
+    _blasfeo: Any = None
+
+    @classmethod
+    def api_of(cls, include: Path) -> str:
+        """The HPIPM API the headers in ``include`` declare (``casadi`` or ``acados``); OSError for neither."""
+        for api, prototypes in (("casadi", cls.PROTOTYPES), ("acados", cls.PROTOTYPES_ACADOS)):
+            if all(prototype in (include / header).read_text() for header, prototype in prototypes):
+                return api
+        raise OSError(f"the HPIPM headers in {include} declare neither API this binding is written for")
 
     @classmethod
     def library(cls) -> Any:
-        """CasADi's ``libhpipm.so`` (ctypes), or None where it is missing or lacks the functions used here."""
+        """The HPIPM library (ctypes): ``$AUV_ENV_HPIPM_DIR``'s or CasADi's ``libhpipm.so``.
+
+        None where CasADi's is missing or lacks the functions used here (:data:`HPIPM_DIR_VARIABLE`: a folder that
+        does not hold a usable HPIPM is an error, not a silent fallback).
+        """
         if cls._lib is None:
-            try:
-                include = Path(ca.__file__).parent / "include"
-                for header, prototype in cls.PROTOTYPES:
-                    if prototype not in (include / header).read_text():
-                        raise OSError(f"{header} does not declare the expected {prototype.split('(')[0]}(...)")
-                lib = ctypes.CDLL(str(Path(ca.__file__).parent / "libhpipm.so"))
-                for name in ("dim", "", "sol", "ipm_arg", "ipm_ws"):
-                    stem = f"d_ocp_qp_{name}_" if name else "d_ocp_qp_"
-                    getattr(lib, stem + "strsize").restype = ctypes.c_size_t
-                    getattr(lib, stem + "memsize").restype = ctypes.c_size_t
-                lib.d_part_cond_qp_arg_memsize.restype = ctypes.c_size_t
-                lib.d_part_cond_qp_ws_memsize.restype = ctypes.c_size_t
-                for name in ("d_ocp_qp_dim_set_all", "d_ocp_qp_set_all", "d_ocp_qp_ipm_solve", "d_ocp_qp_sol_get_all",
-                             "d_ocp_qp_ipm_get_status", "d_ocp_qp_ipm_arg_set_default", "d_part_cond_qp_cond",
-                             "d_part_cond_qp_expand_sol", "d_part_cond_qp_compute_dim"):
-                    getattr(lib, name)
-                cls._lib = lib
-            except (OSError, AttributeError) as exc:
-                log.warning("MPC: HPIPM cannot be called directly (%s); using CasADi's HPIPM interface", exc)
-                cls._lib = False
+            folder = os.environ.get(HPIPM_DIR_VARIABLE)
+            if folder:
+                cls._lib = cls._load_folder(Path(folder).expanduser())
+            else:
+                here = Path(ca.__file__).parent
+                try:
+                    cls._lib = cls._bind(here / "libhpipm.so", here / "include")
+                    cls._origin = "the CasADi wheel's (generic BLASFEO)"
+                except (OSError, AttributeError) as exc:
+                    log.warning("MPC: HPIPM cannot be called directly (%s); using CasADi's HPIPM interface", exc)
+                    cls._lib = False
         return cls._lib or None
+
+    @classmethod
+    def _load_folder(cls, folder: Path) -> Any:
+        """An HPIPM build in ``folder`` (see :data:`HPIPM_DIR_VARIABLE`); ValueError naming what is wrong."""
+        where = f"{HPIPM_DIR_VARIABLE}={folder}"
+        include = next((d for d in (folder / "include" / "hpipm" / "include", folder / "include")
+                        if (d / "hpipm_d_ocp_qp.h").is_file()), None)
+        if not (folder / "lib" / "libhpipm.so").is_file() or include is None:
+            raise ValueError(f"{where}: expected lib/libhpipm.so and the HPIPM headers in include/hpipm/include "
+                             "or include (an acados installation's layout)")
+        try:
+            blasfeo_path = folder / "lib" / "libblasfeo.so"
+            if blasfeo_path.is_file():  # loaded first, locally: it satisfies libhpipm's dependency by its soname
+                blasfeo = ctypes.CDLL(str(blasfeo_path))
+                check = getattr(blasfeo, "blasfeo_processor_cpu_features", None)
+                if check is not None and not check(ctypes.byref(ctypes.c_int())):
+                    needed = ctypes.create_string_buffer(256)
+                    blasfeo.blasfeo_processor_library_string(needed)
+                    raise ValueError(f"{where}: its BLASFEO needs CPU features this processor lacks "
+                                     f"({needed.value.decode(errors='replace').strip()})")
+                cls._blasfeo = blasfeo
+            lib = cls._bind(folder / "lib" / "libhpipm.so", include)
+        except (OSError, AttributeError) as exc:
+            raise ValueError(f"{where}: cannot use that HPIPM ({exc})") from exc
+        cls._origin = f"{folder} ({cls._api} API)"
+        return lib
+
+    @classmethod
+    def _bind(cls, path: Path, include: Path) -> Any:
+        api = cls.api_of(include)
+        lib = ctypes.CDLL(str(path))
+        for name in ("dim", "", "sol", "ipm_arg", "ipm_ws"):
+            stem = f"d_ocp_qp_{name}_" if name else "d_ocp_qp_"
+            getattr(lib, stem + "strsize").restype = ctypes.c_size_t
+            getattr(lib, stem + "memsize").restype = ctypes.c_size_t
+        lib.d_part_cond_qp_arg_memsize.restype = ctypes.c_size_t
+        lib.d_part_cond_qp_ws_memsize.restype = ctypes.c_size_t
+        for name in ("d_ocp_qp_dim_set_all", "d_ocp_qp_set_all", "d_ocp_qp_ipm_solve", "d_ocp_qp_sol_get_all",
+                     "d_ocp_qp_ipm_get_status", "d_ocp_qp_ipm_arg_set_default", "d_part_cond_qp_cond",
+                     "d_part_cond_qp_expand_sol", "d_part_cond_qp_compute_dim"):
+            getattr(lib, name)
+        cls._api = api
+        return lib
+
+    @classmethod
+    def origin(cls) -> str:
+        """Which HPIPM the direct route calls (for benchmark output); empty where none."""
+        return cls._origin if cls.library() is not None else ""
 
     @classmethod
     def available(cls) -> bool:
@@ -796,6 +876,9 @@ class HpipmOcp:
             return obj
 
         dims = ([0] + [nx] * N, [nu] * N + [0], [0] + [nb] * N, [nu] * N + [0], [ng] * N + [0], [0] * stages)
+        self.api = type(self)._api
+        if self.api == "acados":  # soft constraints counted per kind (none here)
+            dims = (*dims, [0] * stages, [0] * stages)
         self._dim = struct("dim", N)
         lib.d_ocp_qp_dim_set_all(*[ints(d) for d in dims], self._dim)
         self._qp, self._sol = struct("", self._dim), struct("sol", self._dim)
@@ -861,8 +944,12 @@ class HpipmOcp:
             int_table(idx_x), blocks("lbx", nb, 1, N, 1), blocks("ubx", nb, 1, N, 1),
             int_table(idx_u), blocks("lbu", nu, 0, N - 1), blocks("ubu", nu, 0, N - 1),
             table([at(C_col)] * stages), table([at(D_col)] * stages), blocks("lg", ng, 0, N - 1),
-            blocks("ug", ng, 0, N - 1), zeros, zeros, zeros, zeros, int_table(idxs), int_table(idxs_rev), zeros, zeros,
-            self._qp)
+            blocks("ug", ng, 0, N - 1), zeros, zeros, zeros, zeros, int_table(idxs),
+            *([int_table(idxs_rev)] if self.api == "casadi" else []), zeros, zeros, self._qp)
+        # the solution's expansion: the later API also reads the condensed QP
+        self._expand = (self._qp, self._psol, self._sol, self._carg, self._cws) if self.condensed else ()
+        if self.condensed and self.api == "acados":
+            self._expand = (self._qp, self._pqp, self._psol, self._sol, self._carg, self._cws)
         self._dU = np.zeros(nu * N)
         self._dX = np.zeros(nx * N)
         out = np.zeros((stages, 2 * (nx + nu + nb + ng) + 8))
@@ -883,7 +970,7 @@ class HpipmOcp:
         if self.condensed:
             lib.d_part_cond_qp_cond(self._qp, self._pqp, self._carg, self._cws)
             lib.d_ocp_qp_ipm_solve(self._pqp, self._psol, self._arg, self._ws)
-            lib.d_part_cond_qp_expand_sol(self._qp, self._psol, self._sol, self._carg, self._cws)
+            lib.d_part_cond_qp_expand_sol(*self._expand)
         else:
             lib.d_ocp_qp_ipm_solve(self._qp, self._sol, self._arg, self._ws)
         lib.d_ocp_qp_sol_get_all(*self._get_all)

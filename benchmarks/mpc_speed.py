@@ -8,11 +8,13 @@ directly, the default, ``rti-hpipm-casadi`` through CasADi's conic interface) an
 cost, constraints - built with do-mpc and solved by its default IPOPT, warm-started by do-mpc). Reported: first
 build time, median / p90 solve time, success rate, closed-loop cost (the task's stage cost, the MPC's own, summed over
 the realised trajectory), all measured in this run, plus speed-up and cost relative to IPOPT. ``--profile`` instead
-shows where one real-time step's time goes (:func:`profile`).
+shows where one real-time step's time goes (:func:`profile`). ``--clock cpu`` times the solves (and the profile's
+parts) in the solving thread's CPU time: on a shared machine waiting for a core then does not count. The HPIPM the
+direct route calls (the CasADi wheel's, or ``$AUV_ENV_HPIPM_DIR``'s) is printed first.
 
     python benchmarks/mpc_speed.py [--horizons 20 40] [--routes rti-hpipm rti-hpipm-casadi rti-daqp ipopt do-mpc]
         [--episodes 5] [--tasks Waypoint PathFollowing DepthHeading StationKeeping] [--steps 300] [--json out.json]
-    python benchmarks/mpc_speed.py --profile --steps 100 [--routes rti-hpipm rti-hpipm-casadi]
+    python benchmarks/mpc_speed.py --profile --steps 100 [--routes rti-hpipm rti-hpipm-casadi] [--clock cpu]
 
 do-mpc is optional (``pip install -e ".[bench]"``); without it that route is skipped with a note.
 """
@@ -32,10 +34,11 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import casadi as ca
 import numpy as np
 
+import agents.mpc as mpc_module
 import auv_env
 from agents.base import Controller, PlantView
 from agents.evaluate import run_episodes
-from agents.mpc import MPCController
+from agents.mpc import HpipmOcp, MPCController
 
 TASKS = ("Waypoint", "PathFollowing", "DepthHeading", "StationKeeping")
 ROUTES = {"rti-hpipm": {"solver": "rti", "qp_solver": "hpipm"},
@@ -185,11 +188,12 @@ class PartTimer:
         inner = getattr(owner, attribute)
 
         def timed(*args: Any, **kwargs: Any) -> Any:
-            start = time.perf_counter()
+            clock = mpc_module.SOLVE_CLOCK  # --clock
+            start = clock()
             try:
                 return inner(*args, **kwargs)
             finally:
-                self.totals[part] = self.totals.get(part, 0.0) + time.perf_counter() - start
+                self.totals[part] = self.totals.get(part, 0.0) + clock() - start
                 self.calls[part] = self.calls.get(part, 0) + 1
 
         setattr(owner, attribute, timed)
@@ -260,12 +264,13 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
         inputs = [np.zeros(a.shape, order="F") for a in samples[0]]
         call = BufferCall(library, linearise.name(), inputs,
                           [np.zeros(o.shape, order="F") for o in outputs])
-        start = time.perf_counter()
+        clock = mpc_module.SOLVE_CLOCK
+        start = clock()
         for sample in samples:
             for buffer, value in zip(inputs, sample):
                 buffer[...] = value
             call()
-        per_call = (time.perf_counter() - start) / len(samples)
+        per_call = (clock() - start) / len(samples)
     parts = ("refs", "params", "qp_data", "qp", "merit")
     for row in per_step:
         row["other"] = row.get("step", 0.0) - sum(row.get(p, 0.0) for p in parts)
@@ -288,6 +293,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--json")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="solve times as wall time (default) or as the solving thread's CPU time (a shared "
+                             "machine: waiting for a core does not count; do-mpc's are always wall time)")
     parser.add_argument("--profile", action="store_true",
                         help="instead of the comparison: where one step's time goes (Gauss-Newton routes, 1 episode)")
     args = parser.parse_args(argv)
@@ -295,6 +303,14 @@ def main(argv: list[str] | None = None) -> int:
         print("error: --episodes, --steps and --horizons must be positive", file=sys.stderr)
         return 2
     routes = list(args.routes)
+    if args.clock == "cpu":
+        mpc_module.SOLVE_CLOCK = time.thread_time
+    try:
+        origin = HpipmOcp.origin()
+    except ValueError as exc:  # a bad $AUV_ENV_HPIPM_DIR
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"note: HPIPM: {origin or 'none called directly'}; solve times: {args.clock} clock", file=sys.stderr)
     if args.profile:
         routes = [r for r in routes if r.startswith("rti")] or ["rti-hpipm"]
         parts = ("step", "refs", "params", "qp_data", "linearise", "qp", "merit", "other")
