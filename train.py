@@ -1,7 +1,7 @@
 """Train an RL controller for the AUV and compare it with the MPC and LOS/PID baselines.
 
     python train.py                                   # PPO on auv_env/Waypoint-v1, hong2022, +/-20 % randomisation
-    python train.py --algo sac --env auv_env/DepthHeading-v2 --timesteps 100000
+    python train.py --algo sac --env auv_env/DepthHeading-v3 --timesteps 100000
     python train.py --algo recurrent_ppo --scenario moderate     # LSTM policy on the level's distribution
     python train.py --hp learning_rate=lin_3e-4 --hp policy_kwargs="{net_arch: [128, 128]}"
     python train.py --resume runs/ppo_Waypoint-v1_...   # continue (after Ctrl-C / SIGTERM too)

@@ -21,22 +21,27 @@ from auv_env.physics.dynamics import STATE_NAMES, TAU_NAMES, rk4_step, state_der
 ENV_IDS = {
     "auv_env/Waypoint-v1": ("WaypointEnv", "WaypointVectorEnv", 300),
     "auv_env/PathFollowing-v1": ("PathFollowingEnv", "PathFollowingVectorEnv", 500),
-    "auv_env/DepthHeading-v2": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
+    "auv_env/DepthHeading-v3": ("DepthHeadingEnv", "DepthHeadingVectorEnv", 600),
     "auv_env/StationKeeping-v2": ("StationKeepingEnv", "StationKeepingVectorEnv", 600),
 }
 #: StationKeeping's v1 reward (v2 added the approach score and gated the heading score by the position score).
 STATION_KEEPING_V1_REWARD = {"approach_weight": 0.0, "heading_gated": False}
 #: DepthHeading's v1 reward (v2 added the dense depth approach score).
 DEPTH_HEADING_V1_REWARD = {"approach_weight": 0.0}
+#: DepthHeading's v2 observation (v3 added the reference preview).
+DEPTH_HEADING_V2_OBSERVATION = {"preview_times": ()}
 _FIXED_STEP = {"integrator": "fixed"}
 #: Superseded ids -> (..., env keywords that reproduce them), still registered so that their published results
 #: reproduce (see each env's Version History): v0 is v1 with the legacy fixed-step integrator; StationKeeping-v1
-#: and DepthHeading-v1 are their v2 with the v1 reward.
+#: and DepthHeading-v1 are their v2 with the v1 reward; DepthHeading-v2 is v3 without the reference preview.
 LEGACY_IDS = {
     "auv_env/Waypoint-v0": (*ENV_IDS["auv_env/Waypoint-v1"], _FIXED_STEP),
     "auv_env/PathFollowing-v0": (*ENV_IDS["auv_env/PathFollowing-v1"], _FIXED_STEP),
-    "auv_env/DepthHeading-v1": (*ENV_IDS["auv_env/DepthHeading-v2"], DEPTH_HEADING_V1_REWARD),
-    "auv_env/DepthHeading-v0": (*ENV_IDS["auv_env/DepthHeading-v2"], {**_FIXED_STEP, **DEPTH_HEADING_V1_REWARD}),
+    "auv_env/DepthHeading-v2": (*ENV_IDS["auv_env/DepthHeading-v3"], DEPTH_HEADING_V2_OBSERVATION),
+    "auv_env/DepthHeading-v1": (*ENV_IDS["auv_env/DepthHeading-v3"],
+                                {**DEPTH_HEADING_V2_OBSERVATION, **DEPTH_HEADING_V1_REWARD}),
+    "auv_env/DepthHeading-v0": (*ENV_IDS["auv_env/DepthHeading-v3"],
+                                {**_FIXED_STEP, **DEPTH_HEADING_V2_OBSERVATION, **DEPTH_HEADING_V1_REWARD}),
     "auv_env/StationKeeping-v1": (*ENV_IDS["auv_env/StationKeeping-v2"], STATION_KEEPING_V1_REWARD),
     "auv_env/StationKeeping-v0": (*ENV_IDS["auv_env/StationKeeping-v2"], {**_FIXED_STEP, **STATION_KEEPING_V1_REWARD}),
 }

@@ -512,7 +512,9 @@ _compose_doc(
     The classic autopilot problem: track time-varying references for depth, heading and surge speed. Six
     20 s segments; at each boundary the references jump (a step) or move smoothly (raised cosine over 8 s)
     to new targets: depth +/-5 m, heading +/-1.6 rad, speed U(0.3, 0.9) m/s. Reference values are in
-    ``env.reference``; ``task.references(ops, ref, t)`` evaluates them at any time.
+    ``env.reference``; ``task.references(ops, ref, t)`` evaluates them at any time. The schedule is the mission
+    plan: the observation previews the reference changes 1, 2 and 4 s ahead (``preview_times``), the look-ahead
+    the NMPC's default 4 s horizon has.
     """,
     rewards="""Per step (v2): ``(exp(-(e_z/0.5)^2) + exp(-(e_psi/0.2)^2) + exp(-(e_u/0.1)^2)) / 3
     + 0.5 exp(-|e_z|/2)`` with errors in m, rad and m/s: the Gaussian depth score is flat beyond ~1 m while the
@@ -523,8 +525,13 @@ _compose_doc(
     arguments="``n_segments``, ``segment_duration``, ``blend_time``, ``smooth_probability``, ``depth_range``, "
               "``depth_limits``, ``max_depth_change``, ``max_heading_change``, ``speed_range``, "
               "``depth_tolerance``, ``heading_tolerance``, ``speed_tolerance``, ``success_rms_depth``, "
-              "``success_rms_heading``, ``approach_weight``, ``approach_scale``.",
+              "``success_rms_heading``, ``approach_weight``, ``approach_scale``, ``preview_times``.",
     version_history="""
+    * v3: the observation previews the reference (the changes of the depth, heading and speed references 1, 2 and
+      4 s ahead; 9 components appended). The NMPC predicts over the known schedule, so without the preview a policy
+      met every reference step unannounced while the NMPC saw it 4 s ahead (NMPC without preview: RMS depth 1.0 m
+      instead of 0.6 m on the same 10 seeds). Dynamics, rewards, success criteria and levels are unchanged, so
+      model-based controllers score the same on v2 and v3. v2 stays registered (``preview_times=()``).
     * v2: the reward (v1 trained PPO to 20 % success in 1M steps, RMS depth 2.3 m: the Gaussian depth score gave no
       gradient beyond ~1 m of the up-to-5 m reference steps): a dense approach score ``0.5 exp(-|e_z|/2)`` is added.
       Dynamics, observations, success criteria and the scenario levels are unchanged, so model-based controllers

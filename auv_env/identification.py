@@ -936,7 +936,7 @@ def exciting_rollout(coefficients: Any = "hong2022", duration: float = 240.0, dt
                      heave_gain: float = 1.0, design: str = "multisine") -> dict[str, np.ndarray]:
     """A free-running trajectory with multi-sine (or random-step) surge, heave and yaw input, logged from the env.
 
-    Uses ``DepthHeading-v2`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
+    Uses ``DepthHeading-v3`` with no current and no thruster lag (so the logged ``tau`` is what acted), a
     depth-keeping term (scaled by ``heave_gain``) in the heave input, and random-phase multi-sines of
     0.02-0.5 Hz with amplitudes ``heave_amplitude`` and ``yaw_amplitude`` (normalised actions). The logged
     ``sway_disturbance`` is the truth (drop it to pretend it is unknown). For noisy logs excite harder

@@ -36,7 +36,7 @@ from agents.evaluate import make_controller, run_episodes
 from auv_env.scenarios import LEVELS, STRESSOR_KEYS, level_table
 
 TASK_IDS = {"waypoint": "auv_env/Waypoint-v1", "path_following": "auv_env/PathFollowing-v1",
-            "depth_heading": "auv_env/DepthHeading-v2", "station_keeping": "auv_env/StationKeeping-v2"}
+            "depth_heading": "auv_env/DepthHeading-v3", "station_keeping": "auv_env/StationKeeping-v2"}
 TASK_ERROR = {"waypoint": "time_to_goal", "path_following": "rms_cross_track", "depth_heading": "rms_depth",
               "station_keeping": "rms_distance"}
 

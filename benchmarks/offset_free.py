@@ -44,7 +44,7 @@ def mismatch(episodes: int, levels: list[float]) -> None:
     variants = {"nominal": {}, "adaptive (RLS)": {"adaptive": True}, "oracle (true set)": {"oracle": True}}
     for p in levels:
         for name, options in variants.items():
-            r = evaluate("mpc", "auv_env/DepthHeading-v2", episodes, 20_000, p, {"disturbance": None}, options,
+            r = evaluate("mpc", "auv_env/DepthHeading-v3", episodes, 20_000, p, {"disturbance": None}, options,
                          max_episode_steps=300)
             rows = r["rows"]
             cells = [np.mean([x[k] for x in rows]) for k in ("rms_depth", "rms_heading", "rms_speed", "return")]

@@ -11,7 +11,7 @@ controllers:
 envs:
   - auv_env/Waypoint-v1
   - auv_env/PathFollowing-v1
-  - auv_env/DepthHeading-v2
+  - auv_env/DepthHeading-v3
   - auv_env/StationKeeping-v2
 scenarios:
   - nominal

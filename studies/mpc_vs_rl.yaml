@@ -42,11 +42,11 @@ controllers:
   - {name: ppo-nominal.PathFollowing.s2, path: ../runs/mpc_vs_rl/ppo_nominal/PathFollowing-v1/seed2}
   - {name: ppo-nominal.PathFollowing.s3, path: ../runs/mpc_vs_rl/ppo_nominal/PathFollowing-v1/seed3}
   - {name: ppo-nominal.PathFollowing.s4, path: ../runs/mpc_vs_rl/ppo_nominal/PathFollowing-v1/seed4}
-  - {name: ppo-nominal.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v2/seed0}
-  - {name: ppo-nominal.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v2/seed1}
-  - {name: ppo-nominal.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v2/seed2}
-  - {name: ppo-nominal.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v2/seed3}
-  - {name: ppo-nominal.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v2/seed4}
+  - {name: ppo-nominal.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v3/seed0}
+  - {name: ppo-nominal.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v3/seed1}
+  - {name: ppo-nominal.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v3/seed2}
+  - {name: ppo-nominal.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v3/seed3}
+  - {name: ppo-nominal.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_nominal/DepthHeading-v3/seed4}
   - {name: ppo-nominal.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_nominal/StationKeeping-v2/seed0}
   - {name: ppo-nominal.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_nominal/StationKeeping-v2/seed1}
   - {name: ppo-nominal.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_nominal/StationKeeping-v2/seed2}
@@ -63,11 +63,11 @@ controllers:
   - {name: ppo-rand.PathFollowing.s2, path: ../runs/mpc_vs_rl/ppo_rand/PathFollowing-v1/seed2}
   - {name: ppo-rand.PathFollowing.s3, path: ../runs/mpc_vs_rl/ppo_rand/PathFollowing-v1/seed3}
   - {name: ppo-rand.PathFollowing.s4, path: ../runs/mpc_vs_rl/ppo_rand/PathFollowing-v1/seed4}
-  - {name: ppo-rand.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v2/seed0}
-  - {name: ppo-rand.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v2/seed1}
-  - {name: ppo-rand.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v2/seed2}
-  - {name: ppo-rand.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v2/seed3}
-  - {name: ppo-rand.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v2/seed4}
+  - {name: ppo-rand.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v3/seed0}
+  - {name: ppo-rand.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v3/seed1}
+  - {name: ppo-rand.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v3/seed2}
+  - {name: ppo-rand.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v3/seed3}
+  - {name: ppo-rand.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_rand/DepthHeading-v3/seed4}
   - {name: ppo-rand.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed0}
   - {name: ppo-rand.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed1}
   - {name: ppo-rand.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed2}
@@ -84,11 +84,11 @@ controllers:
   - {name: ppo-moderate.PathFollowing.s2, path: ../runs/mpc_vs_rl/ppo_moderate/PathFollowing-v1/seed2}
   - {name: ppo-moderate.PathFollowing.s3, path: ../runs/mpc_vs_rl/ppo_moderate/PathFollowing-v1/seed3}
   - {name: ppo-moderate.PathFollowing.s4, path: ../runs/mpc_vs_rl/ppo_moderate/PathFollowing-v1/seed4}
-  - {name: ppo-moderate.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v2/seed0}
-  - {name: ppo-moderate.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v2/seed1}
-  - {name: ppo-moderate.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v2/seed2}
-  - {name: ppo-moderate.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v2/seed3}
-  - {name: ppo-moderate.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v2/seed4}
+  - {name: ppo-moderate.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v3/seed0}
+  - {name: ppo-moderate.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v3/seed1}
+  - {name: ppo-moderate.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v3/seed2}
+  - {name: ppo-moderate.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v3/seed3}
+  - {name: ppo-moderate.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_moderate/DepthHeading-v3/seed4}
   - {name: ppo-moderate.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_moderate/StationKeeping-v2/seed0}
   - {name: ppo-moderate.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_moderate/StationKeeping-v2/seed1}
   - {name: ppo-moderate.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_moderate/StationKeeping-v2/seed2}
@@ -105,11 +105,11 @@ controllers:
   - {name: ppo-memory.PathFollowing.s2, path: ../runs/mpc_vs_rl/ppo_memory/PathFollowing-v1/seed2}
   - {name: ppo-memory.PathFollowing.s3, path: ../runs/mpc_vs_rl/ppo_memory/PathFollowing-v1/seed3}
   - {name: ppo-memory.PathFollowing.s4, path: ../runs/mpc_vs_rl/ppo_memory/PathFollowing-v1/seed4}
-  - {name: ppo-memory.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v2/seed0}
-  - {name: ppo-memory.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v2/seed1}
-  - {name: ppo-memory.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v2/seed2}
-  - {name: ppo-memory.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v2/seed3}
-  - {name: ppo-memory.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v2/seed4}
+  - {name: ppo-memory.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v3/seed0}
+  - {name: ppo-memory.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v3/seed1}
+  - {name: ppo-memory.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v3/seed2}
+  - {name: ppo-memory.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v3/seed3}
+  - {name: ppo-memory.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_memory/DepthHeading-v3/seed4}
   - {name: ppo-memory.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed0}
   - {name: ppo-memory.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed1}
   - {name: ppo-memory.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed2}
@@ -126,11 +126,11 @@ controllers:
   - {name: sac.PathFollowing.s2, path: ../runs/mpc_vs_rl/sac/PathFollowing-v1/seed2}
   - {name: sac.PathFollowing.s3, path: ../runs/mpc_vs_rl/sac/PathFollowing-v1/seed3}
   - {name: sac.PathFollowing.s4, path: ../runs/mpc_vs_rl/sac/PathFollowing-v1/seed4}
-  - {name: sac.DepthHeading.s0, path: ../runs/mpc_vs_rl/sac/DepthHeading-v2/seed0}
-  - {name: sac.DepthHeading.s1, path: ../runs/mpc_vs_rl/sac/DepthHeading-v2/seed1}
-  - {name: sac.DepthHeading.s2, path: ../runs/mpc_vs_rl/sac/DepthHeading-v2/seed2}
-  - {name: sac.DepthHeading.s3, path: ../runs/mpc_vs_rl/sac/DepthHeading-v2/seed3}
-  - {name: sac.DepthHeading.s4, path: ../runs/mpc_vs_rl/sac/DepthHeading-v2/seed4}
+  - {name: sac.DepthHeading.s0, path: ../runs/mpc_vs_rl/sac/DepthHeading-v3/seed0}
+  - {name: sac.DepthHeading.s1, path: ../runs/mpc_vs_rl/sac/DepthHeading-v3/seed1}
+  - {name: sac.DepthHeading.s2, path: ../runs/mpc_vs_rl/sac/DepthHeading-v3/seed2}
+  - {name: sac.DepthHeading.s3, path: ../runs/mpc_vs_rl/sac/DepthHeading-v3/seed3}
+  - {name: sac.DepthHeading.s4, path: ../runs/mpc_vs_rl/sac/DepthHeading-v3/seed4}
   - {name: sac.StationKeeping.s0, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed0}
   - {name: sac.StationKeeping.s1, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed1}
   - {name: sac.StationKeeping.s2, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed2}
@@ -139,7 +139,7 @@ controllers:
 envs:
   - auv_env/Waypoint-v1
   - auv_env/PathFollowing-v1
-  - auv_env/DepthHeading-v2
+  - auv_env/DepthHeading-v3
   - auv_env/StationKeeping-v2
 scenarios:
   - nominal

@@ -37,7 +37,7 @@ def test_mpc_waypoint_success_on_six_seeds():
 
 @pytest.mark.slow  # five 600-step episodes (~30-60 s on 2 cores): the bounds hold for the mean over these seeds
 def test_mpc_depth_heading_tracking_bounds():
-    env = gym.make("auv_env/DepthHeading-v2")
+    env = gym.make("auv_env/DepthHeading-v3")
     metrics = _episodes(env, MPCController(env), range(5))
     assert np.mean([m["rms_depth"] for m in metrics]) < 0.8  # m (step changes of up to 5 m every 20 s)
     assert np.mean([m["rms_heading"] for m in metrics]) < 0.15  # rad
@@ -67,7 +67,7 @@ def test_pid_reaches_waypoints_and_follows_paths():
 
 
 def test_pid_depth_heading_and_station_keeping():
-    env = gym.make("auv_env/DepthHeading-v2")
+    env = gym.make("auv_env/DepthHeading-v3")
     metrics = _episodes(env, LOSPIDController(env), range(4))
     assert np.mean([m["rms_depth"] for m in metrics]) < 1.5 and np.mean([m["rms_heading"] for m in metrics]) < 0.3
     env = gym.make("auv_env/StationKeeping-v2")
@@ -109,7 +109,7 @@ def test_evaluate_policy_works_unchanged():
 
 
 def test_controllers_drive_the_native_vector_env():
-    venv = gym.make_vec("auv_env/DepthHeading-v2", num_envs=3, vectorization_mode="vector_entry_point")
+    venv = gym.make_vec("auv_env/DepthHeading-v3", num_envs=3, vectorization_mode="vector_entry_point")
     obs, _ = venv.reset(seed=0)
     for controller in (LOSPIDController(venv), MPCController(venv)):
         for _ in range(5):

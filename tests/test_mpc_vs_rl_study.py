@@ -15,7 +15,7 @@ from agents.study.spec import load_study, study_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
-ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v2", "auv_env/StationKeeping-v2")
+ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v3", "auv_env/StationKeeping-v2")
 MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-oracle": {"oracle": True},
                "los-pid": {}}
 

@@ -52,7 +52,8 @@ def test_v1_and_v2_differ_only_in_the_reward(task: str) -> None:
     actions = rng.uniform(-1.0, 1.0, (60, 3)).astype(np.float32)
     runs = {}
     for env_id in (f"auv_env/{task}-v1", f"auv_env/{task}-v2"):
-        with pytest.warns(DeprecationWarning) if env_id.endswith("v1") else contextlib.nullcontext():
+        # Gymnasium warns on every id that has a newer version (DepthHeading is at v3: its v2 added the preview)
+        with pytest.warns(DeprecationWarning) if env_id not in auv_env.ENV_IDS else contextlib.nullcontext():
             env = gym.make(env_id)
         obs, _ = env.reset(seed=11)
         rows = [obs]

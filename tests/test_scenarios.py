@@ -117,7 +117,7 @@ def test_numpy_scalars_are_accepted():
 
 
 def test_observation_comes_from_the_navigation_estimate_not_the_truth():
-    env = gym.make("auv_env/DepthHeading-v2", navigation={"depth_std": 2.0, "dvl_std": 0.2}, disturbance=None)
+    env = gym.make("auv_env/DepthHeading-v3", navigation={"depth_std": 2.0, "dvl_std": 0.2}, disturbance=None)
     obs, _ = env.reset(seed=0)
     u = env.unwrapped
     max_depth = u.simulation.max_depth
@@ -129,8 +129,8 @@ def test_observation_comes_from_the_navigation_estimate_not_the_truth():
         assert u.measurements["depth"] == pytest.approx(est[2])
     assert abs(est[2] - truth[2]) > 1e-3  # it is not the truth
     # the reward and the metrics use the truth: same as with perfect navigation under the same actions
-    a, _ = _episode(gym.make("auv_env/DepthHeading-v2", disturbance=None), 4, 50, [np.zeros(3)] * 50)
-    b, _ = _episode(gym.make("auv_env/DepthHeading-v2", disturbance=None, navigation="hard"), 4, 50,
+    a, _ = _episode(gym.make("auv_env/DepthHeading-v3", disturbance=None), 4, 50, [np.zeros(3)] * 50)
+    b, _ = _episode(gym.make("auv_env/DepthHeading-v3", disturbance=None, navigation="hard"), 4, 50,
                     [np.zeros(3)] * 50)
     np.testing.assert_allclose([x[-1] for x in a[1:]], [x[-1] for x in b[1:]], rtol=0, atol=0)
 
@@ -155,7 +155,7 @@ def test_thruster_failure_happens_in_the_window_and_loads_stay_in_range():
 def test_waves_move_a_passive_vehicle_with_the_orbital_velocity():
     # A neutrally buoyant vehicle without thrust, in a regular wave, moves with the water (up to damping lag).
     waves = {"height": 1.0, "period": 8.0, "direction": 0.0, "spectrum": "regular"}
-    env = gym.make("auv_env/DepthHeading-v2", waves=waves, disturbance=None, thruster_lag=False,
+    env = gym.make("auv_env/DepthHeading-v3", waves=waves, disturbance=None, thruster_lag=False,
                    coefficients=auv_env.core.coefficient_sets.resolve("hong2022").with_values(buoyancy=162.0))
     env.reset(seed=0)
     u = env.unwrapped
@@ -178,9 +178,9 @@ def test_waves_evaluated_twice_per_step_stay_close_to_every_stage():
     import copy
 
     waves = {"height": 2.0, "period": 4.5, "direction": 0.3, "spectrum": "regular"}
-    exact = gym.make("auv_env/DepthHeading-v2", waves={**waves, "evaluation": "stage"}, disturbance=None,
+    exact = gym.make("auv_env/DepthHeading-v3", waves={**waves, "evaluation": "stage"}, disturbance=None,
                      depth_range=(3.0, 3.0)).unwrapped
-    fast = gym.make("auv_env/DepthHeading-v2", waves=waves, disturbance=None, depth_range=(3.0, 3.0)).unwrapped
+    fast = gym.make("auv_env/DepthHeading-v3", waves=waves, disturbance=None, depth_range=(3.0, 3.0)).unwrapped
     exact.reset(seed=1)
     fast.reset(seed=1)
     k = (2 * math.pi / 4.5) ** 2 / 9.81

@@ -124,7 +124,7 @@ def test_resume_refuses_what_would_change_the_run(tmp_path, capsys):
     before = _tree(folder)
     other = tmp_path / "other.yaml"
     other.write_text("default: {n_timesteps: 1000, n_envs: 2, n_steps: 16}\n")
-    for args, named in [(["--algo", "sac"], "--algo"), (["--env", "auv_env/DepthHeading-v2"], "--env"),
+    for args, named in [(["--algo", "sac"], "--algo"), (["--env", "auv_env/DepthHeading-v3"], "--env"),
                         (["--n-envs", "4"], "--n-envs"), (["--hp", "gamma=0.5"], "gamma"),
                         (["--eval-episodes", "3"], "--eval-episodes"), (["--perturbation", "0.3"], "perturbation"),
                         (["--seed", "9"], "--seed"), (["--config", str(other)], "--config"),

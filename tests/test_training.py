@@ -93,11 +93,11 @@ def test_same_seed_same_first_rollout(tmp_path):
 
 def test_config_resolution_is_deterministic_and_validated(tmp_path):
     shipped = yaml.safe_load((Path(agents.__file__).parent / "configs" / "ppo.yaml").read_text())
-    c1 = load_config("ppo", "auv_env/DepthHeading-v2")
-    assert c1 == {**shipped["default"], **shipped["auv_env/DepthHeading-v2"]}  # env entry over the default
+    c1 = load_config("ppo", "auv_env/DepthHeading-v3")
+    assert c1 == {**shipped["default"], **shipped["auv_env/DepthHeading-v3"]}  # env entry over the default
     assert c1["gamma"] == 0.98 != shipped["default"]["gamma"]
     c1["policy_kwargs"]["net_arch"].append(7)  # resolving returns copies: the next call is unaffected
-    assert load_config("ppo", "auv_env/DepthHeading-v2")["policy_kwargs"] == shipped["default"]["policy_kwargs"]
+    assert load_config("ppo", "auv_env/DepthHeading-v3")["policy_kwargs"] == shipped["default"]["policy_kwargs"]
     assert load_config("ppo", "auv_env/Waypoint-v1", overrides={"learning_rate": "lin_1e-3"})["learning_rate"] == \
         "lin_1e-3"
     with pytest.raises(ConfigError, match=r"unknown key.*learning_rat\b"):

@@ -89,7 +89,7 @@ def test_vector_bad_actions():
 
 
 def test_vector_state_and_reference_attributes():
-    venv = gym.make_vec("auv_env/DepthHeading-v2", num_envs=5, vectorization_mode="vector_entry_point")
+    venv = gym.make_vec("auv_env/DepthHeading-v3", num_envs=5, vectorization_mode="vector_entry_point")
     venv.reset(seed=0)
     assert venv.unwrapped.state.shape == (5, 8)
     assert len(venv.unwrapped.reference) == 5 and len(venv.unwrapped.coefficients) == 5

@@ -29,7 +29,7 @@ auv_env/Waypoint-v1:
 auv_env/PathFollowing-v1:
   n_timesteps: 1000000
   eval_freq: 50000
-auv_env/DepthHeading-v2:
+auv_env/DepthHeading-v3:
   n_timesteps: 1000000
   gamma: 0.98
   eval_freq: 50000

@@ -17,6 +17,6 @@ default:
   eval_episodes: 20
   env_kwargs: {perturbation: 0.2}
 auv_env/Waypoint-v1: {}
-auv_env/DepthHeading-v2: {gamma: 0.98}
+auv_env/DepthHeading-v3: {gamma: 0.98}
 auv_env/PathFollowing-v1: {}
 auv_env/StationKeeping-v2: {gamma: 0.98}

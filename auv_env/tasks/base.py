@@ -88,7 +88,7 @@ class Task:
 
     def describe(self) -> dict[str, Any]:
         """The task's parameters as a plain dict."""
-        return {k: v for k, v in vars(self).items() if not k.startswith("_")}
+        return {k: v for k, v in vars(self).items() if not k.startswith("_") and k != "observation_spec"}
 
     # -- control-relevant definition (model-predictive controllers) -------------------------------------------
     #: Default weights of the task's control cost (see :meth:`control_residuals`); ``None``: the task defines no

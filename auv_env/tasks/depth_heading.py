@@ -50,9 +50,14 @@ class DepthHeadingTask(Task):
         success_rms_depth: Episode success needs an RMS depth error below this (m). Depth steps of up to 5 m at
             the 0.48 m/s the heave thrusters allow already cost about 1 m RMS, hence 1.5 m.
         success_rms_heading: ... and an RMS heading error below this (rad).
+        preview_times: Look-ahead times (s) of the reference preview in the observation: for each ``tau`` the
+            changes of the depth, heading and speed references between ``t`` and ``t + tau`` (the schedule is the
+            mission plan, known in advance; the MPC predicts over it, so a policy gets the same look-ahead).
+            ``()``: no preview (v2 and earlier).
     """
 
     name = "depth_heading"
+    #: Observation components without the preview (an instance's ``observation_spec`` appends the preview's).
     observation_spec = (
         ObservationSpec("depth_error", "depth reference minus depth", "m / 5", _CLIP),
         ObservationSpec("heading_error_sin", "sine of heading reference minus heading", "-", 1.0),
@@ -70,7 +75,7 @@ class DepthHeadingTask(Task):
                  max_heading_change: float = 1.6, speed_range: Sequence[float] = (0.3, 0.9),
                  depth_tolerance: float = 0.5, heading_tolerance: float = 0.2, speed_tolerance: float = 0.1,
                  success_rms_depth: float = 1.5, success_rms_heading: float = 0.35, approach_weight: float = 0.5,
-                 approach_scale: float = 2.0) -> None:
+                 approach_scale: float = 2.0, preview_times: Sequence[float] = (1.0, 2.0, 4.0)) -> None:
         owner = "DepthHeading"
         if not (isinstance(n_segments, int) and n_segments >= 1):
             raise ValueError(f"{owner}: n_segments must be an integer >= 1, got {n_segments!r}")
@@ -95,6 +100,24 @@ class DepthHeadingTask(Task):
         self.depth_tolerance, self.heading_tolerance = float(depth_tolerance), float(heading_tolerance)
         self.speed_tolerance = float(speed_tolerance)
         self.success_rms_depth, self.success_rms_heading = float(success_rms_depth), float(success_rms_heading)
+        if isinstance(preview_times, (str, bytes)) or not isinstance(preview_times, Sequence):
+            raise ValueError(f"{owner}: preview_times must be a sequence of times (s), got {preview_times!r}")
+        times = []
+        for tau in preview_times:
+            if isinstance(tau, bool) or not (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0):
+                raise ValueError(f"{owner}: preview_times must hold positive finite times (s), got {preview_times!r}")
+            times.append(float(tau))
+        if times != sorted(set(times)):
+            raise ValueError(f"{owner}: preview_times must be strictly increasing, got {preview_times!r}")
+        self.preview_times = tuple(times)
+        self.observation_spec = DepthHeadingTask.observation_spec + tuple(
+            spec for tau in self.preview_times for spec in (
+                ObservationSpec(f"depth_reference_change_{tau:g}s", f"depth reference at t + {tau:g} s minus now",
+                                "m / 5", _CLIP),
+                ObservationSpec(f"heading_reference_change_{tau:g}s",
+                                f"heading reference at t + {tau:g} s minus now (unwrapped)", "rad / pi", _CLIP),
+                ObservationSpec(f"speed_reference_change_{tau:g}s", f"speed reference at t + {tau:g} s minus now",
+                                "(m/s) / 0.5", _CLIP)))
 
     @property
     def table_length(self) -> int:
@@ -151,6 +174,11 @@ class DepthHeadingTask(Task):
             ops.clip(e_u / 0.5, -_CLIP, _CLIP),
             ops.clip(u_ref, -_CLIP, _CLIP),
         ]
+        for tau in self.preview_times:
+            z_ahead, psi_ahead, u_ahead = self.references(ops, ref, t + tau)
+            obs += [ops.clip((z_ahead - z_ref) / 5.0, -_CLIP, _CLIP),
+                    ops.clip((psi_ahead - psi_ref) / math.pi, -_CLIP, _CLIP),
+                    ops.clip((u_ahead - u_ref) / 0.5, -_CLIP, _CLIP)]
         never = false_like(ops, e_z)
         return TaskStep(obs, reward, never, never, (e_z, e_psi, e_u), {})
 
