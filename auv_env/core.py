@@ -41,7 +41,7 @@ from auv_env.validation import check_flag, check_number, is_number
 from coefficients import CoefficientSet
 
 ACTION_MODES = ("wrench", "thrusters")
-INTEGRATORS = ("adaptive", "fixed")
+INTEGRATORS = ("adaptive", "fixed", "relative")
 #: Per-step normal draws are taken from the episode's generator in blocks of this many steps.
 NOISE_BLOCK = 128
 #: A body speed (m/s) or yaw rate (rad/s) beyond this is a numerical runaway, not motion of this vehicle (top speed
@@ -161,7 +161,10 @@ class Simulation:
             (:func:`auv_env.physics.dynamics.substeps_for`), so that every step meets
             :data:`auv_env.physics.dynamics.RK4_TOLERANCE`.
         integrator: ``"adaptive"`` (default, the v1 ids) or ``"fixed"``: exactly ``substeps`` RK4 steps per period,
-            the v0 ids' legacy integrator (inaccurate at dt = 0.2 s; kept so that published v0 results reproduce).
+            the v0 ids' legacy integrator (inaccurate at dt = 0.2 s; kept so that published v0 results reproduce);
+            ``"relative"`` (opt-in): the adaptive sub-steps, integrating the velocity relative to a current or wave flow
+            uniform in space (:func:`auv_env.physics.dynamics.rk4_relative_components`: as accurate, cheaper with a
+            current or waves, but not the default's numbers; without a current or waves it is the default).
         action_mode: ``"wrench"`` or ``"thrusters"``.
         thruster_lag: Apply each thruster's first-order lag.
         thrusters: Thruster layout (None: the default layout).
@@ -445,7 +448,8 @@ class Simulation:
                                                                      ops.abs, self.substeps))
         else:
             s = dynamics.integrate_components(ops, previous, plant_tau, params, dt, d, None if flow else cur,
-                                              self.substeps, flow=flow, time=sim.t)
+                                              self.substeps, flow=flow, time=sim.t,
+                                              relative=self.integrator == "relative")
         # NaN compares False, so this also catches non-finite states; the diverged vehicle keeps its last state.
         ok = (ops.abs(s[4]) + ops.abs(s[5]) + ops.abs(s[6]) + ops.abs(s[7])) < RUNAWAY_SPEED
         if ops.batched:

@@ -229,6 +229,16 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
     return (x, y, z, psi, u, v, w, r)
 
 
+def _relative_state(ops: Any, s: Sequence[Any], water: Sequence[Any], sign: float) -> tuple[Any, ...]:
+    """``s`` with the body-frame water velocity ``R(psi)^T V`` subtracted (sign -1: ground -> relative) or added."""
+    v_n, v_e, v_d = water
+    c, sn = ops.cos(s[3]), ops.sin(s[3])
+    u_c, v_c = v_n * c + v_e * sn, v_e * c - v_n * sn
+    if sign < 0:
+        return (s[0], s[1], s[2], s[3], s[4] - u_c, s[5] - v_c, s[6] - v_d, s[7])
+    return (s[0], s[1], s[2], s[3], s[4] + u_c, s[5] + v_c, s[6] + v_d, s[7])
+
+
 def _flow_derivative(ops: Any, time: Any, x: Any, y: Any, z: Any, psi: Any, u: Any, v: Any, w: Any, r: Any,
                      t: Sequence[Any], p: ModelParameters, d: Any, flow: Any,
                      absf: Callable[[Any], Any]) -> tuple[Any, ...]:
@@ -338,7 +348,7 @@ def substeps_array(rate: np.ndarray, dt: float, minimum: int = 1) -> np.ndarray:
 
 def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: ModelParameters, dt: float,
                          disturbance: Any, current: Sequence[Any] | None, minimum: int = 1, *, flow: Any = None,
-                         time: Any = 0.0) -> tuple[Any, ...]:
+                         time: Any = 0.0, relative: bool = False) -> tuple[Any, ...]:
     """One step of ``dt`` s of Eq. 3 by RK4 with sub-steps chosen from the stiffness (the environments' integrator).
 
     The count comes from :func:`stiffness_bound` at the start of the step (:func:`substeps_for`, at least
@@ -348,13 +358,40 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
 
     ``flow``: a time- and space-varying flow (waves, see :func:`rk4_flow_components`) instead of the uniform
     ``current``; ``time`` is then the time at the start of the step.
+
+    ``relative=True`` (opt-in): in a flow uniform in space - a steady ``current``, or a ``flow`` with ``velocity`` and
+    ``displacement`` such as the waves' step interpolant (:class:`auv_env.physics.waves.StepFlow`) - integrate the
+    velocity relative to the water. For such a flow ``nu_r' `` is Eq. 3 on ``nu_r`` in still water (the turning of
+    the body-frame current and the water's acceleration cancel out of it, see :func:`_flow_derivative`) and the
+    flow enters the kinematics alone, ``(x, y, z)' = R(psi) nu_r + V(t)``: the step is the still-water step of the
+    relative state (converted at the step's start and back at its end) plus the water's displacement over the step,
+    ``integral V dt`` (exact for the interpolant; RK4 integrates a cubic in time exactly too). The sub-step counts are
+    the default's (from the same stiffness bound). The same ODE, so the same solution to the integrator's accuracy
+    (tests/test_speed_relative.py, against DOP853), at the cost of a still-water step - but not the default's
+    numbers (a different truncation error). Any other flow keeps the flow form.
     """
+    if relative and (current is not None if flow is None else hasattr(flow, "displacement")):
+        if flow is None:
+            water_now = water_end = current
+            shift = tuple(dt * c for c in current)
+        else:
+            water_now, water_end = flow.velocity(ops, time), flow.velocity(ops, time + dt)
+            shift = flow.displacement(ops, time + dt)
+        still = _relative_state(ops, state, water_now, -1.0)
+
+        def ground(out: Sequence[Any]) -> tuple[Any, ...]:
+            g = _relative_state(ops, out, water_end, 1.0)
+            return (g[0] + shift[0], g[1] + shift[1], g[2] + shift[2], *g[3:])
+    else:
+        relative = False
 
     def rate(s: Sequence[Any], t: Any) -> Any:
         water = current if flow is None else flow.flow(ops, t, s[0], s[1], s[2])[:3]
         return stiffness_bound(ops, s, p, water)
 
     def run(count: int) -> tuple[Any, ...]:
+        if relative:  # still water for the relative state
+            return ground(rk4_components(ops, still, tau, p, dt, disturbance, None, ops.abs, count))
         if flow is None:
             return rk4_components(ops, state, tau, p, dt, disturbance, current, ops.abs, count)
         return rk4_flow_components(ops, state, tau, p, dt, disturbance, flow, time, ops.abs, count)
@@ -370,6 +407,8 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
         top = int(counts.max())
         if counts.min() == top:
             return run(top)
+        if relative:
+            return ground(_rk4_rows_compacting(ops, still, tau, p, dt, disturbance, None, counts))
         if flow is None or hasattr(flow, "values"):
             return _rk4_rows_compacting(ops, state, tau, p, dt, disturbance, current, counts, flow, time)
 

@@ -313,6 +313,37 @@ class StepFlow:
                     d0 + s * (d1 + s * (d2 + s * d3)))
         return velocity, (n1 + s * (n2x2 + s3 * n3), e1 + s * (e2x2 + s3 * e3), d1 + s * (d2x2 + s3 * d3))
 
+    def velocity(self, ops: Any, t: Any) -> tuple[Any, Any, Any]:
+        """The velocity of :meth:`at` alone, by the same operations (the relative-velocity integrator needs no rate)."""
+        s = t - self.t0
+        c0, c1, c2, c3, _ = self.coefficients
+        if isinstance(c0, np.ndarray):
+            velocity = s * c3
+            velocity += c2
+            velocity *= s
+            velocity += c1
+            velocity *= s
+            velocity += c0
+            return velocity[0], velocity[1], velocity[2]
+        (n0, e0, d0), (n1, e1, d1), (n2, e2, d2), (n3, e3, d3) = c0, c1, c2, c3
+        return (n0 + s * (n1 + s * (n2 + s * n3)), e0 + s * (e1 + s * (e2 + s * e3)), d0 + s * (d1 + s * (d2 + s * d3)))
+
+    def displacement(self, ops: Any, t: Any) -> tuple[Any, Any, Any]:
+        """The water's displacement ``integral of the velocity from t0 to t`` (m, NED): the interpolant's, exactly."""
+        s = t - self.t0
+        c0, c1, c2, c3, _ = self.coefficients
+        if isinstance(c0, np.ndarray):
+            out = s * (0.25 * c3)
+            out += c2 / 3.0
+            out *= s
+            out += 0.5 * c1
+            out *= s
+            out += c0
+            out *= s
+            return out[0], out[1], out[2]
+        return tuple(s * (a0 + s * (0.5 * a1 + s * (a2 / 3.0 + s * (0.25 * a3))))
+                     for a0, a1, a2, a3 in zip(c0, c1, c2, c3))
+
     def flow(self, ops: Any, t: Any, x: Any = None, y: Any = None, z: Any = None, xdot: Any = None, ydot: Any = None,
              zdot: Any = None) -> tuple[Any, ...]:
         """Interpolated velocity at ``t`` and its time derivative (positions and velocities do not matter)."""
