@@ -10,8 +10,10 @@ Trials are interleaved and the median is reported; the first trial of each is a 
 times with the process's CPU time instead of the wall clock: on a machine shared with other jobs it measures this
 process's own work (the ratios are what to compare; absolute rates need a quiet machine either way).
 
+``--integrator relative`` runs the scenario comparison (both sides) with the opt-in relative-velocity integrator.
+
     python benchmarks/env_speed.py [--ids auv_env/Waypoint-v1 ...] [--num-envs 1024] [--trials 7]
-        [--scenario hard] [--scenario-only] [--clock wall|cpu]
+        [--scenario hard] [--scenario-only] [--clock wall|cpu] [--integrator adaptive|relative]
 """
 
 from __future__ import annotations
@@ -77,26 +79,31 @@ def main() -> None:
     parser.add_argument("--json", help="also write the results here")
     parser.add_argument("--scenario", default="hard", help="level compared with nominal in the vector env")
     parser.add_argument("--scenario-only", action="store_true", help="only the scenario-vs-nominal comparison")
+    parser.add_argument("--integrator", choices=["adaptive", "relative"], default=None,
+                        help="integrator of both sides of the scenario comparison (default: the ids' own)")
     parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
                         help="wall clock (default) or this process's CPU time (a machine shared with other jobs)")
     args = parser.parse_args()
     global clock
     clock = CLOCKS[args.clock]
     results = {}
+    options = {} if args.integrator is None else {"integrator": args.integrator}
     for env_id in args.ids:
         nominal, stressed = [], []
         for trial in range(max(3, args.trials // 2)):
-            v = vector_rate(env_id, args.num_envs, args.vector_steps, "vector_entry_point", trial)
+            v = vector_rate(env_id, args.num_envs, args.vector_steps, "vector_entry_point", trial, **options)
             h = vector_rate(env_id, args.num_envs, args.vector_steps, "vector_entry_point", trial,
-                            scenario=args.scenario)
+                            scenario=args.scenario, **options)
             if trial:
                 nominal.append(v)
                 stressed.append(h)
         ratio = statistics.median(h / v for v, h in zip(nominal, stressed))
         results[env_id] = {f"vector_{args.scenario}_env_steps_per_s": statistics.median(stressed),
                            f"vector_{args.scenario}_vs_nominal": ratio}
-        print(f"{env_id:28s} vector[{args.num_envs}] scenario={args.scenario}: {statistics.median(stressed):10.0f}/s "
-              f"= {ratio:.2f}x nominal ({statistics.median(nominal):.0f}/s)", flush=True)
+        label = "" if args.integrator is None else f" integrator={args.integrator}"
+        print(f"{env_id:28s} vector[{args.num_envs}]{label} scenario={args.scenario}: "
+              f"{statistics.median(stressed):10.0f}/s = {ratio:.2f}x nominal ({statistics.median(nominal):.0f}/s)",
+              flush=True)
         if args.scenario_only:
             continue
         ratios, pend, ours = [], [], []
