@@ -459,10 +459,17 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
     # the flow's values as one block of the table (views of its rows) when they are all per-vehicle
     block = sum(per_row[:18]) if flow is not None and all(per_row[18:]) else None
 
+    # (position in leaves, row of the table) of the per-vehicle leaves; with the flow as one block, only those before
+    # it are taken one by one (the block is handed over as one slice)
+    positions = [i for i, r in enumerate(per_row) if r]
+    pairs = list(zip(positions, range(len(positions))))
+    head = pairs if block is None else [(i, j) for i, j in pairs if i < 18]
+
     def unpack(rows: Any, floats: bool = False) -> tuple[Any, ...]:
         """(tau, parameters, disturbance, time, current or flow) from the table's rows (arrays, or one row's floats)."""
-        it = iter(rows)
-        vals = [next(it) if r else v for v, r in zip(shared if floats else leaves, per_row)]
+        vals = list(shared if floats else leaves)
+        for i, j in pairs if floats else head:
+            vals[i] = rows[j]
         w = vals[18:]
         if water is None:
             w = None
