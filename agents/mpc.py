@@ -32,7 +32,9 @@ Solver routes (``solver=``):
   an episode's first step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves
   the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point, called
   directly on blocks the compiled stage function writes in place (:class:`HpipmOcp`, :class:`BufferCall`;
-  ``"hpipm-casadi"``: through CasADi's conic interface, the fallback where the library is missing); a dense
+  ``"hpipm-casadi"``: through CasADi's conic interface, the fallback where the library is missing;
+  ``$AUV_ENV_HPIPM_DIR`` (:data:`HPIPM_DIR_VARIABLE`) names another HPIPM build to call, e.g. acados' with
+  BLASFEO built for the CPU instead of the wheel's generic one: the same QP solution, 2.7x faster); a dense
   solver (``"daqp"``, ``"qpoases"``, ...) gets the QP condensed into the N x 3 controls, and the states follow from
   the exact rollout (single shooting);
 * ``"gn"``: the same iterated to convergence;
