@@ -757,6 +757,7 @@ class HpipmOcp:
     _api: str = "casadi"
     _origin: str = ""
     _blasfeo: Any = None
+    _wheel: Any = None
 
     @classmethod
     def api_of(cls, include: Path) -> str:
@@ -797,6 +798,9 @@ class HpipmOcp:
             raise ValueError(f"{where}: expected lib/libhpipm.so and the HPIPM headers in include/hpipm/include "
                              "or include (an acados installation's layout)")
         try:
+            wheel = Path(ca.__file__).parent / "libhpipm.so"
+            if wheel.is_file():  # loaded first, it owns the soname libhpipm.so: CasADi's HPIPM plugin (hpipm-casadi),
+                cls._wheel = ctypes.CDLL(str(wheel))  # loaded later, binds to it, not to this one (another API)
             blasfeo_path = folder / "lib" / "libblasfeo.so"
             if blasfeo_path.is_file():  # loaded first, locally: it satisfies libhpipm's dependency by its soname
                 blasfeo = ctypes.CDLL(str(blasfeo_path))

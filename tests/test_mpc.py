@@ -294,11 +294,14 @@ def test_without_the_hpipm_library_casadis_interface_solves(monkeypatch):
     """Where CasADi's libhpipm.so cannot be called directly (here: its headers declare another HPIPM API than the
     binding's), qp_solver='hpipm' falls back to CasADi's conic interface to the same solver (same first control
     within the QP tolerances)."""
-    from agents.mpc import HpipmOcp
+    from agents.mpc import HPIPM_DIR_VARIABLE, HpipmOcp
 
     env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     direct = MPCController(env, horizon=5, solver="gn")
+    for name in ("_api", "_origin"):
+        monkeypatch.setattr(HpipmOcp, name, getattr(HpipmOcp, name))
     monkeypatch.setattr(HpipmOcp, "_lib", None)
+    monkeypatch.delenv(HPIPM_DIR_VARIABLE, raising=False)  # the CasADi wheel's library, whatever the machine has
     monkeypatch.setattr(HpipmOcp, "PROTOTYPES", (("hpipm_d_ocp_qp.h", "void d_ocp_qp_set_all(double **A);"),))
     fallback = MPCController(env, horizon=5, solver="gn")
     assert hasattr(direct.nmpc, "hpipm") and not hasattr(fallback.nmpc, "hpipm")

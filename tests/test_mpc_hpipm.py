@@ -89,3 +89,17 @@ def test_a_user_hpipm_solves_the_same_qp_as_the_wheels(fresh_binding):
     assert np.abs(wheel.dU).max() > 0.1
     np.testing.assert_allclose(nmpc.hpipm.dU, wheel.dU, atol=1e-5)
     np.testing.assert_allclose(nmpc.hpipm.dX, wheel.dX, rtol=1e-5, atol=1e-5)  # thrusts in N
+
+
+@pytest.mark.skipif(not USER_HPIPM, reason=f"set {HPIPM_DIR_VARIABLE} to an HPIPM build (README) to compare it")
+def test_casadis_hpipm_interface_still_works_beside_a_user_hpipm():
+    """Both libraries are called libhpipm.so: the binding loads the wheel's first, so CasADi's HPIPM plugin (the
+    ``hpipm-casadi`` route, loaded later) binds to the API it was built for, not to the user's (it crashed)."""
+    env = gym.make("auv_env/Waypoint-v1", disturbance=None)
+    direct = MPCController(env, horizon=5, solver="gn")
+    assert HpipmOcp.origin().startswith(USER_HPIPM.rstrip("/"))
+    conic = MPCController(env, horizon=5, solver="gn", qp_solver="hpipm-casadi")
+    obs, _ = env.reset(seed=1)
+    a_direct, _ = direct.predict(obs, episode_start=np.array([True]))
+    a_conic, _ = conic.predict(obs, episode_start=np.array([True]))
+    np.testing.assert_allclose(a_direct, a_conic, atol=1e-3 * np.abs(a_conic).max())
