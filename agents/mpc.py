@@ -560,10 +560,11 @@ class NMPC:
         data = self.qp_data(x0, X, U, P)
         for it in range(iterations):
             dX, dU = self.gn_step(data, X, U, x0, P)
-            if not (np.all(np.isfinite(dU)) and np.all(np.isfinite(dX))) or np.max(np.abs(dU)) > 2.0 + 1e-6:
+            step = float(np.abs(dU).max())  # NaN when any entry is NaN
+            if not (math.isfinite(step) and np.isfinite(dX).all()) or step > 2.0 + 1e-6:
                 ok = False  # an infeasible or failed QP returns no usable step
                 break
-            converged = np.max(np.abs(dU)) < (1e-4 if cold else self.config.rti_tolerance)
+            converged = step < (1e-4 if cold else self.config.rti_tolerance)
             merit, alpha = float(data[-1]), 1.0
             if not cold:  # real-time iteration: a step that raises the merit is halved (at most twice)
                 last = converged or it + 1 == iterations
