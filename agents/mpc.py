@@ -698,6 +698,11 @@ class NMPC:
 class HpipmOcp:
     """HPIPM's OCP QP interior point, called directly through the library CasADi's wheel ships (``libhpipm.so``).
 
+    Or another HPIPM build, ``$AUV_ENV_HPIPM_DIR`` (:data:`HPIPM_DIR_VARIABLE`): e.g. acados', whose BLASFEO is built
+    for the CPU (X64_INTEL_HASWELL: the QP 2.7x faster than with the wheel's generic C BLASFEO, same steps); both
+    HPIPM APIs (:attr:`PROTOTYPES`, :attr:`PROTOTYPES_ACADOS`) are bound, checked against that build's headers, and
+    a BLASFEO that needs CPU features this processor lacks is refused (one clear error, not an illegal instruction).
+
     Why not ``casadi.conic("hpipm")``: that interface gives every state a box constraint (±1e8 where there is none:
     15 spurious two-sided bounds per stage here), allocates HPIPM's workspace on every call and copies the sparse
     QP into blocks. Here the dimensions and workspace are created once; the stage blocks come packed (column-major,
