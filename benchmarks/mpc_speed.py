@@ -10,11 +10,13 @@ build time, median / p90 solve time, success rate, closed-loop cost (the task's 
 the realised trajectory), all measured in this run, plus speed-up and cost relative to IPOPT. ``--profile`` instead
 shows where one real-time step's time goes (:func:`profile`). ``--clock cpu`` times the solves (and the profile's
 parts) in the solving thread's CPU time: on a shared machine waiting for a core then does not count. The HPIPM the
-direct route calls (the CasADi wheel's, or ``$AUV_ENV_HPIPM_DIR``'s) is printed first.
+direct route calls (the CasADi wheel's, or ``$AUV_ENV_HPIPM_DIR``'s) is printed first; ``--compare-hpipm`` runs the
+default route with both on the same closed loops (:func:`compare_hpipm`).
 
     python benchmarks/mpc_speed.py [--horizons 20 40] [--routes rti-hpipm rti-hpipm-casadi rti-daqp ipopt do-mpc]
         [--episodes 5] [--tasks Waypoint PathFollowing DepthHeading StationKeeping] [--steps 300] [--json out.json]
     python benchmarks/mpc_speed.py --profile --steps 100 [--routes rti-hpipm rti-hpipm-casadi] [--clock cpu]
+    AUV_ENV_HPIPM_DIR=... python benchmarks/mpc_speed.py --compare-hpipm --episodes 5 --steps 100 [--clock cpu]
 
 do-mpc is optional (``pip install -e ".[bench]"``); without it that route is skipped with a note.
 """
@@ -283,6 +285,59 @@ def profile(task: str, steps: int, horizon: int, route: str, seed: int) -> dict[
     return ms
 
 
+def compare_hpipm(task: str, steps: int, horizon: int, episodes: int, seed: int) -> dict[str, Any]:
+    """The default route with ``$AUV_ENV_HPIPM_DIR``'s HPIPM and with the CasADi wheel's, on the same states.
+
+    The user-HPIPM controller drives the seeded closed loops; at every step the wheel-HPIPM controller (its own
+    warm starts) solves the same problem, the two alternating which solves first (the second finds warmer caches).
+    Returns median / p90 solve ms of each, their ratio and the largest difference of the two first controls.
+    """
+    folder = os.environ.pop(mpc_module.HPIPM_DIR_VARIABLE)
+
+    class WheelHpipm(HpipmOcp):  # a second binding: the wheel's library
+        _lib = None
+
+    try:
+        WheelHpipm.library()
+    finally:
+        os.environ[mpc_module.HPIPM_DIR_VARIABLE] = folder
+    env = auv_env.make(_env_id(task), max_episode_steps=steps)
+    user, wheel = (MPCController(env, horizon=horizon) for _ in range(2))
+    original, replacement = wheel.nmpc.hpipm, WheelHpipm(*wheel.nmpc.hpipm_layout, {})
+    solve = replacement.solve
+
+    def solve_copy() -> bool:
+        replacement.data[:] = original.data  # the compiled QP-data function writes into the original's buffer
+        return solve()
+
+    replacement.solve = solve_copy
+    wheel.nmpc.hpipm = replacement
+    worst = 0.0
+    for episode in range(episodes):
+        obs, _ = env.reset(seed=seed + episode)
+        wheel.reset_memory(0)
+        for k in range(steps):
+            if k % 2:
+                action, _ = user.predict(obs, episode_start=np.array([k == 0]))
+                wheel.wrench(0, wheel.views[0])
+            else:
+                wheel.wrench(0, wheel.views[0])
+                action, _ = user.predict(obs, episode_start=np.array([k == 0]))
+            u_user, u_wheel = user._memory[0]["u_prev"], wheel._memory[0]["u_prev"]  # the normalised controls
+            worst = max(worst, float(np.max(np.abs(u_wheel - u_user))))
+            wheel._memory[0]["u_prev"] = u_user.copy()  # what the plant got
+            obs, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+    out: dict[str, Any] = {"max_action_difference": worst}
+    for name, controller in (("user", user), ("wheel", wheel)):
+        times = np.asarray(controller.stats["solve_times"], dtype=float) * 1e3
+        out[name] = {"median_ms": float(np.median(times)), "p90_ms": float(np.quantile(times, 0.9)),
+                     "failures": int(controller.stats["failures"]), "solves": int(controller.stats["solves"])}
+    out["ratio"] = out["user"]["median_ms"] / out["wheel"]["median_ms"]
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run and print the table."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -296,11 +351,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
                         help="solve times as wall time (default) or as the solving thread's CPU time (a shared "
                              "machine: waiting for a core does not count; do-mpc's are always wall time)")
+    parser.add_argument("--compare-hpipm", action="store_true",
+                        help="instead of the comparison: the default route with $AUV_ENV_HPIPM_DIR's HPIPM against "
+                             "the CasADi wheel's, interleaved on the same closed loops")
     parser.add_argument("--profile", action="store_true",
                         help="instead of the comparison: where one step's time goes (Gauss-Newton routes, 1 episode)")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.steps < 1 or min(args.horizons) < 1:
         print("error: --episodes, --steps and --horizons must be positive", file=sys.stderr)
+        return 2
+    if args.compare_hpipm and not os.environ.get(mpc_module.HPIPM_DIR_VARIABLE):
+        print(f"error: --compare-hpipm needs ${mpc_module.HPIPM_DIR_VARIABLE} (an HPIPM build; README)", file=sys.stderr)
         return 2
     routes = list(args.routes)
     if args.clock == "cpu":
@@ -311,6 +372,23 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(f"note: HPIPM: {origin or 'none called directly'}; solve times: {args.clock} clock", file=sys.stderr)
+    if args.compare_hpipm:
+        print("| task | N | wheel HPIPM median / p90 ms | user HPIPM median / p90 ms | user / wheel | max action "
+              "difference | failures |")
+        print("| --- | --- | --- | --- | --- | --- | --- |")
+        results = {}
+        for task in args.tasks:
+            for horizon in args.horizons:
+                r = compare_hpipm(task, args.steps, horizon, args.episodes, args.seed)
+                results[f"{task} N={horizon}"] = r
+                w, u = r["wheel"], r["user"]
+                print(f"| {task} | {horizon} | {w['median_ms']:.2f} / {w['p90_ms']:.2f} | {u['median_ms']:.2f} / "
+                      f"{u['p90_ms']:.2f} | {r['ratio']:.2f} | {r['max_action_difference']:.1e} | "
+                      f"{w['failures']} / {u['failures']} |", flush=True)
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as handle:
+                json.dump(results, handle, indent=2)
+        return 0
     if args.profile:
         routes = [r for r in routes if r.startswith("rti")] or ["rti-hpipm"]
         parts = ("step", "refs", "params", "qp_data", "linearise", "qp", "merit", "other")

@@ -60,6 +60,15 @@ def test_the_benchmark_reports_a_bad_hpipm_folder(tmp_path, fresh_binding, capsy
     assert len(err) == 1 and err[0].startswith(f"error: {HPIPM_DIR_VARIABLE}=")
 
 
+def test_compare_hpipm_without_a_user_hpipm_is_a_usage_error(fresh_binding, capsys):
+    from benchmarks.mpc_speed import main
+
+    fresh_binding.delenv(HPIPM_DIR_VARIABLE, raising=False)
+    assert main(["--compare-hpipm"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: --compare-hpipm needs")
+
+
 @pytest.mark.skipif(not USER_HPIPM, reason=f"set {HPIPM_DIR_VARIABLE} to an HPIPM build (README) to compare it")
 def test_a_user_hpipm_solves_the_same_qp_as_the_wheels(fresh_binding):
     """``$AUV_ENV_HPIPM_DIR``'s HPIPM (e.g. acados' with BLASFEO for the CPU) and the CasADi wheel's solve the same
