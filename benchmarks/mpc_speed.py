@@ -361,7 +361,8 @@ def main(argv: list[str] | None = None) -> int:
         print("error: --episodes, --steps and --horizons must be positive", file=sys.stderr)
         return 2
     if args.compare_hpipm and not os.environ.get(mpc_module.HPIPM_DIR_VARIABLE):
-        print(f"error: --compare-hpipm needs ${mpc_module.HPIPM_DIR_VARIABLE} (an HPIPM build; README)", file=sys.stderr)
+        print(f"error: --compare-hpipm needs ${mpc_module.HPIPM_DIR_VARIABLE} (an HPIPM build; README)",
+              file=sys.stderr)
         return 2
     routes = list(args.routes)
     if args.clock == "cpu":
