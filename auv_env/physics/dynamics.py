@@ -361,7 +361,7 @@ def integrate_components(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
 
     ``relative=True`` (opt-in): in a flow uniform in space - a steady ``current``, or a ``flow`` with ``velocity`` and
     ``displacement`` such as the waves' step interpolant (:class:`auv_env.physics.waves.StepFlow`) - integrate the
-    velocity relative to the water. For such a flow ``nu_r' `` is Eq. 3 on ``nu_r`` in still water (the turning of
+    velocity relative to the water. For such a flow ``d(nu_r)/dt`` is Eq. 3 on ``nu_r`` in still water (the turning of
     the body-frame current and the water's acceleration cancel out of it, see :func:`_flow_derivative`) and the
     flow enters the kinematics alone, ``(x, y, z)' = R(psi) nu_r + V(t)``: the step is the still-water step of the
     relative state (converted at the step's start and back at its end) plus the water's displacement over the step,
