@@ -28,12 +28,13 @@ ENV_IDS = {
 STATION_KEEPING_V1_REWARD = {"approach_weight": 0.0, "heading_gated": False}
 #: DepthHeading's v1 reward (v2 added the dense depth approach score).
 DEPTH_HEADING_V1_REWARD = {"approach_weight": 0.0}
-#: DepthHeading's v2 observation (v3 added the reference preview).
-DEPTH_HEADING_V2_OBSERVATION = {"preview_times": ()}
+#: DepthHeading's v2 observation and integrator (v3 added the reference preview and integrates the relative velocity).
+DEPTH_HEADING_V2_OBSERVATION = {"preview_times": (), "integrator": "adaptive"}
 _FIXED_STEP = {"integrator": "fixed"}
 #: Superseded ids -> (..., env keywords that reproduce them), still registered so that their published results
 #: reproduce (see each env's Version History): v0 is v1 with the legacy fixed-step integrator; StationKeeping-v1
-#: and DepthHeading-v1 are their v2 with the v1 reward; DepthHeading-v2 is v3 without the reference preview.
+#: and DepthHeading-v1 are their v2 with the v1 reward; DepthHeading-v2 is v3 without the reference preview
+#: and with the adaptive integrator.
 LEGACY_IDS = {
     "auv_env/Waypoint-v0": (*ENV_IDS["auv_env/Waypoint-v1"], _FIXED_STEP),
     "auv_env/PathFollowing-v0": (*ENV_IDS["auv_env/PathFollowing-v1"], _FIXED_STEP),
@@ -41,7 +42,7 @@ LEGACY_IDS = {
     "auv_env/DepthHeading-v1": (*ENV_IDS["auv_env/DepthHeading-v3"],
                                 {**DEPTH_HEADING_V2_OBSERVATION, **DEPTH_HEADING_V1_REWARD}),
     "auv_env/DepthHeading-v0": (*ENV_IDS["auv_env/DepthHeading-v3"],
-                                {**_FIXED_STEP, **DEPTH_HEADING_V2_OBSERVATION, **DEPTH_HEADING_V1_REWARD}),
+                                {**DEPTH_HEADING_V2_OBSERVATION, **_FIXED_STEP, **DEPTH_HEADING_V1_REWARD}),
     "auv_env/StationKeeping-v1": (*ENV_IDS["auv_env/StationKeeping-v2"], STATION_KEEPING_V1_REWARD),
     "auv_env/StationKeeping-v0": (*ENV_IDS["auv_env/StationKeeping-v2"], {**_FIXED_STEP, **STATION_KEEPING_V1_REWARD}),
 }

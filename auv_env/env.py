@@ -36,7 +36,9 @@ _COMMON_ARGUMENTS = """
       ``"ou"`` (default std 2 N, correlation time 5 s), or ``{"kind": ..., **params}``.
     * ``current``: ``None``/``"none"``, ``"constant"``, ``"gauss_markov"`` or ``{"kind": ..., **params}``.
     * ``dt`` (0.2): control period in s; ``substeps`` (1): the minimum number of RK4 sub-steps per period (more are
-      taken where the state is stiff); ``integrator`` (``"adaptive"``; ``"fixed"``: exactly ``substeps``, the v0 ids).
+      taken where the state is stiff); ``integrator`` (``"adaptive"``; DepthHeading-v3: ``"relative"``, the same
+      sub-steps integrating the velocity relative to a current or wave flow uniform in space - as accurate, cheaper
+      in a flow, identical in still water; ``"fixed"``: exactly ``substeps``, the v0 ids).
     * ``action_mode`` (``"wrench"``): ``"wrench"`` or ``"thrusters"``; ``thruster_lag`` (True);
       ``thrusters``: a ``ThrusterLayout`` or a list of thruster dicts (default layout otherwise).
     * ``observe_disturbance`` (False): append the sway disturbance and body-frame current to the observation.
@@ -128,6 +130,8 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
     task_class: ClassVar[type[Task]] = Task
     default_max_episode_steps: ClassVar[int] = 300
+    #: The integrator when ``integrator`` is not given (see :class:`auv_env.core.Simulation`).
+    default_integrator: ClassVar[str] = "adaptive"
     #: Most recent states kept for rendering (the track drawn in a frame).
     render_history: ClassVar[int] = 5000
 
@@ -137,7 +141,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
                  thrusters: Any = None, observe_disturbance: bool = False, max_depth: float = 50.0,
                  action_cost: float = 0.05, waves: Any = "default", mismatch: Any = "default", loads: Any = "default",
                  thruster_faults: Any = "default", navigation: Any = "default", delay: Any = "default",
-                 integrator: str = "adaptive", time_limit: int | None = None, render_mode: str | None = None,
+                 integrator: str | None = None, time_limit: int | None = None, render_mode: str | None = None,
                  **task_kwargs: Any) -> None:
         level = check_level("nominal" if scenario is None else scenario)
         table = level_table(self.task_class.name, level)
@@ -152,7 +156,7 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
             task, coefficients=coefficients, randomization=randomization, perturbation=perturbation, dt=dt,
             substeps=substeps, action_mode=action_mode, thruster_lag=thruster_lag, thrusters=thrusters,
             observe_disturbance=observe_disturbance, max_depth=max_depth, action_cost=action_cost, scenario=level,
-            integrator=integrator, **stressors)
+            integrator=self.default_integrator if integrator is None else integrator, **stressors)
         self._scenario_info = self.simulation.describe_scenario()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
@@ -461,6 +465,7 @@ class DepthHeadingEnv(AUVEnv):
 
     task_class = DepthHeadingTask
     default_max_episode_steps = 600
+    default_integrator = "relative"  # v3: the waves' flow integrated as the velocity relative to the water
 
 
 class StationKeepingEnv(AUVEnv):
@@ -531,7 +536,11 @@ _compose_doc(
       4 s ahead; 9 components appended). The NMPC predicts over the known schedule, so without the preview a policy
       met every reference step unannounced while the NMPC saw it 4 s ahead (NMPC without preview: RMS depth 1.0 m
       instead of 0.6 m on the same 10 seeds). Dynamics, rewards, success criteria and levels are unchanged, so
-      model-based controllers score the same on v2 and v3. v2 stays registered (``preview_times=()``).
+      model-based controllers score the same on v2 and v3. And the integrator is ``"relative"``: in a current or
+      the waves' flow (uniform in space) the velocity relative to the water is integrated - the same ODE, as
+      accurate against DOP853, identical in still water (so at ``nominal``), different at the integrator's
+      truncation level in a flow, and ~25 % faster at ``hard`` (waves). v2 stays registered (``preview_times=()``,
+      ``integrator="adaptive"``).
     * v2: the reward (v1 trained PPO to 20 % success in 1M steps, RMS depth 2.3 m: the Gaussian depth score gave no
       gradient beyond ~1 m of the up-to-5 m reference steps): a dense approach score ``0.5 exp(-|e_z|/2)`` is added.
       Dynamics, observations, success criteria and the scenario levels are unchanged, so model-based controllers

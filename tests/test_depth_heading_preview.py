@@ -74,4 +74,29 @@ def test_preview_times_are_checked(bad) -> None:
 def test_no_preview_is_the_v2_layout() -> None:
     assert DepthHeadingTask(preview_times=()).observation_spec == DepthHeadingTask.observation_spec
     assert "observation_spec" not in DepthHeadingTask().describe()
-    assert auv_env.DEPTH_HEADING_V2_OBSERVATION == {"preview_times": ()}
+    assert auv_env.DEPTH_HEADING_V2_OBSERVATION == {"preview_times": (), "integrator": "adaptive"}
+
+
+def _run(env_id: str, steps: int = 60, **kwargs) -> np.ndarray:
+    env = gym.make(env_id, **kwargs)
+    env.reset(seed=3)
+    rng = np.random.default_rng(9)
+    states = []
+    for _ in range(steps):
+        env.step(rng.uniform(-1.0, 1.0, 3).astype(np.float32))
+        states.append(np.array(env.unwrapped.state))
+    return np.array(states)
+
+
+def test_v3_integrates_the_relative_velocity() -> None:
+    """v3's integrator is "relative": identical to the adaptive one in still water, within its accuracy in waves."""
+    assert gym.make("auv_env/DepthHeading-v3").unwrapped.simulation.integrator == "relative"
+    with pytest.warns(DeprecationWarning):
+        assert gym.make("auv_env/DepthHeading-v2").unwrapped.simulation.integrator == "adaptive"
+    np.testing.assert_array_equal(_run("auv_env/DepthHeading-v3"),
+                                  _run("auv_env/DepthHeading-v3", integrator="adaptive"))
+    waves = {"height": 1.0, "period": 6.0}
+    relative = _run("auv_env/DepthHeading-v3", waves=waves, depth_range=(3.0, 3.0))
+    adaptive = _run("auv_env/DepthHeading-v3", waves=waves, depth_range=(3.0, 3.0), integrator="adaptive")
+    assert not np.array_equal(relative, adaptive)  # the waves do act, and the two differ at truncation level
+    np.testing.assert_allclose(relative, adaptive, rtol=0, atol=1e-3)
