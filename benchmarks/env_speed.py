@@ -10,7 +10,8 @@ Trials are interleaved and the median is reported; the first trial of each is a 
 times with the process's CPU time instead of the wall clock: on a machine shared with other jobs it measures this
 process's own work (the ratios are what to compare; absolute rates need a quiet machine either way).
 
-``--integrator relative`` runs the scenario comparison (both sides) with the opt-in relative-velocity integrator.
+``--integrator adaptive|relative`` runs the scenario comparison (both sides) with that integrator (default: each id's
+own; DepthHeading-v3 integrates the relative velocity, the other ids use the adaptive flow form).
 
     python benchmarks/env_speed.py [--ids auv_env/Waypoint-v1 ...] [--num-envs 1024] [--trials 7]
         [--scenario hard] [--scenario-only] [--clock wall|cpu] [--integrator adaptive|relative]
