@@ -349,6 +349,13 @@ def test_a_copied_study_folder_resumes_from_another_checkout(tmp_path):
     assert study_b.controllers[1].path.startswith(str(second)) and study_b.hash == study_a.hash
     counts = run_study(study_b, second / "out", workers=1, resume=True, progress=False, log=lambda _: None)
     assert counts["ran"] == 0 and counts["stored_before"] == 2
+    # a checkout whose runs folder is a symbolic link to the first's (a git worktree sharing the trained runs)
+    third = tmp_path / "worktree"
+    (third / "studies").mkdir(parents=True)
+    (third / "runs").symlink_to(first / "runs", target_is_directory=True)
+    shutil.copy(first / "studies" / "moved.yaml", third / "studies" / "moved.yaml")
+    study_c = load_study(third / "studies" / "moved.yaml")
+    assert study_c.controllers[1].path.startswith(str(third)) and study_c.hash == study_a.hash
     spec["controllers"][1]["path"] = "../runs/ppo/model_final.zip"  # another policy is another study
     (second / "studies" / "moved.yaml").write_text(yaml.safe_dump(spec))
     assert load_study(second / "studies" / "moved.yaml").hash != study_a.hash

@@ -327,7 +327,8 @@ def _controller(entry: Any, where: str, base: Path) -> ControllerSpec:
             check_policy_path(str(resolved))
         except UsageError as exc:
             raise StudyError(f"{_where(where, 'path')}: {exc}") from None
-        path = str(resolved.resolve())
+        # absolute but not symlink-resolved: the hash's relative path is the file's, whatever links the tree has
+        path = os.path.abspath(resolved)
         if options:
             raise StudyError(f"{_where(where, 'options')}: a trained policy takes no options")
     elif "path" in entry:
@@ -494,7 +495,7 @@ def _study(data: Any, base: Path) -> Study:
     return Study(name=name, episodes=episodes, seed=seed, controllers=controllers, envs=envs, scenarios=scenarios,
                  sweeps=sweeps, compare=tuple(compare), oracle=oracle,
                  deadline=None if deadline is None else float(deadline), description=description,
-                 base=str(base.resolve()))
+                 base=os.path.abspath(base))
 
 
 def load_study(path: str | Path) -> Study:
@@ -512,7 +513,7 @@ def load_study(path: str | Path) -> Study:
         raise StudyError(f"{path}: not valid YAML ({' '.join(str(exc).split())})") from None
     except OSError as exc:
         raise StudyError(f"{path}: cannot read ({exc})") from None
-    return study_from_dict(data, str(path), path.resolve().parent)
+    return study_from_dict(data, str(path), Path(os.path.abspath(path)).parent)
 
 
 def study_from_args(controllers: str, envs: str, scenarios: str | None, episodes: int, seed: int,
