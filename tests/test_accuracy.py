@@ -240,20 +240,35 @@ def test_v0_ids_keep_the_legacy_fixed_step_integrator():
     assert _velocity_error(current.unwrapped.state, ref) < dynamics.RK4_TOLERANCE < _velocity_error(u.state, ref)
 
 
-@pytest.mark.parametrize("stress", [STRESS, {"scenario": "hard"}], ids=["strongest", "hard-with-waves"])
-def test_large_vector_batch_equals_single_envs(stress):
-    """More vehicles than the float tail (16): the array path that drops finished rows, with and without waves."""
-    n, seed, env_id = 40, 21, "auv_env/DepthHeading-v2"
-    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **stress)
-    singles = [gym.make(env_id, **stress) for _ in range(n)]
+def assert_vector_steps_like_single_envs(env_id: str, n: int, seed: int, steps: int, action_seed: int,
+                                         **kwargs) -> tuple[gym.vector.VectorEnv, int]:
+    """Step a native vector env of ``n`` and ``n`` single envs (seeds ``seed + i``) with the same random actions and
+    check every vehicle's state after every step (1e-9); a single env stops being compared once its episode ends.
+
+    Returns the vector env and the number of episodes that ended.
+    """
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    singles = [gym.make(env_id, **kwargs) for _ in range(n)]
     venv.reset(seed=seed)
     for i, env in enumerate(singles):
         env.reset(seed=seed + i)
-    rng = np.random.default_rng(1)
-    for _ in range(15):
+    rng = np.random.default_rng(action_seed)
+    ended = 0
+    for _ in range(steps):
         actions = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
-        _, _, vterm, vtrunc, _ = venv.step(actions)
+        venv.step(actions)
         for i, env in enumerate(singles):
-            env.step(actions[i])
+            if env is None:
+                continue
+            _, _, term, trunc, _ = env.step(actions[i])
             np.testing.assert_allclose(venv.unwrapped.state[i], env.unwrapped.state, rtol=1e-9, atol=1e-9)
-        assert not (vterm.any() or vtrunc.any())
+            if term or trunc:
+                singles[i], ended = None, ended + 1
+    return venv, ended
+
+
+@pytest.mark.parametrize("stress", [STRESS, {"scenario": "hard"}], ids=["strongest", "hard-with-waves"])
+def test_large_vector_batch_equals_single_envs(stress):
+    """More vehicles than the float tail (16): the array path that drops finished rows, with and without waves."""
+    _, ended = assert_vector_steps_like_single_envs("auv_env/DepthHeading-v2", 40, 21, 15, 1, **stress)
+    assert ended == 0

@@ -21,6 +21,7 @@ from auv_env.ops import FLOAT_OPS, ArrayOps
 from auv_env.physics import dynamics
 from auv_env.physics.waves import StepFlow
 from auv_env.scenarios.randomization import Randomization
+from tests.test_accuracy import assert_vector_steps_like_single_envs
 
 
 def _velocity_error(step, reference):
@@ -114,24 +115,7 @@ DEPTH_HEADING = next(i for i in auv_env.ENV_IDS if "DepthHeading" in i)  # the c
 @pytest.mark.parametrize("env_id", [DEPTH_HEADING, "auv_env/PathFollowing-v1"])
 def test_relative_vector_env_equals_single_envs_at_hard(env_id):
     """The batch path (sorted rows, float tail) with integrator="relative" gives each vehicle its single-env step."""
-    n, seed = 24, 31
-    kwargs = {"scenario": "hard", "integrator": "relative"}
-    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
-    singles = [gym.make(env_id, **kwargs) for _ in range(n)]
-    venv.reset(seed=seed)
-    for i, env in enumerate(singles):
-        env.reset(seed=seed + i)
-    rng = np.random.default_rng(2)
-    for _ in range(12):
-        actions = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
-        _, _, vterm, vtrunc, _ = venv.step(actions)
-        for i, env in enumerate(singles):
-            if singles[i] is None:
-                continue
-            _, _, term, trunc, _ = env.step(actions[i])
-            np.testing.assert_allclose(venv.unwrapped.state[i], env.unwrapped.state, rtol=1e-9, atol=1e-9)
-            if term or trunc:
-                singles[i] = None
+    venv, _ = assert_vector_steps_like_single_envs(env_id, 24, 31, 12, 2, scenario="hard", integrator="relative")
     assert venv.unwrapped.simulation.describe()["integrator"] == "relative"
 
 

@@ -293,28 +293,21 @@ class StepFlow:
 
     def at(self, ops: Any, t: Any) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
         """Interpolated velocity ``(v_n, v_e, v_d)`` at ``t`` and its time derivative (the flow is uniform in space)."""
+        velocity = self.velocity(ops, t)
         s = t - self.t0
-        c0, c1, c2, c3, c2x2 = self.coefficients
+        _, c1, _, c3, c2x2 = self.coefficients
         s3 = 3.0 * s
-        if isinstance(c0, np.ndarray):  # (3, N): all axes at once, Horner in place (the same operations)
-            velocity = s * c3
-            velocity += c2
-            velocity *= s
-            velocity += c1
-            velocity *= s
-            velocity += c0
+        if isinstance(c1, np.ndarray):  # (3, N): all axes at once, Horner in place
             rate = s3 * c3
             rate += c2x2
             rate *= s
             rate += c1
-            return (velocity[0], velocity[1], velocity[2]), (rate[0], rate[1], rate[2])
-        (n0, e0, d0), (n1, e1, d1), (n2, e2, d2), (n3, e3, d3), (n2x2, e2x2, d2x2) = c0, c1, c2, c3, c2x2
-        velocity = (n0 + s * (n1 + s * (n2 + s * n3)), e0 + s * (e1 + s * (e2 + s * e3)),
-                    d0 + s * (d1 + s * (d2 + s * d3)))
+            return velocity, (rate[0], rate[1], rate[2])
+        (n1, e1, d1), (n3, e3, d3), (n2x2, e2x2, d2x2) = c1, c3, c2x2
         return velocity, (n1 + s * (n2x2 + s3 * n3), e1 + s * (e2x2 + s3 * e3), d1 + s * (d2x2 + s3 * d3))
 
     def velocity(self, ops: Any, t: Any) -> tuple[Any, Any, Any]:
-        """The velocity of :meth:`at` alone, by the same operations (the relative-velocity integrator needs no rate)."""
+        """The interpolated velocity at ``t`` (:meth:`at` without the rate; Horner, in place on arrays)."""
         s = t - self.t0
         c0, c1, c2, c3, _ = self.coefficients
         if isinstance(c0, np.ndarray):
