@@ -162,9 +162,10 @@ class Simulation:
             :data:`auv_env.physics.dynamics.RK4_TOLERANCE`.
         integrator: ``"adaptive"`` (default, the v1 ids) or ``"fixed"``: exactly ``substeps`` RK4 steps per period,
             the v0 ids' legacy integrator (inaccurate at dt = 0.2 s; kept so that published v0 results reproduce);
-            ``"relative"`` (DepthHeading-v3's; opt-in elsewhere): the adaptive sub-steps, integrating the velocity relative to a current or wave flow
-            uniform in space (:func:`auv_env.physics.dynamics.rk4_relative_components`: as accurate, cheaper with a
-            current or waves, but not the default's numbers; without a current or waves it is the default).
+            ``"relative"`` (DepthHeading-v3's; opt-in elsewhere): the adaptive sub-steps, integrating the velocity
+            relative to a current or wave flow uniform in space (``relative=True`` of
+            :func:`auv_env.physics.dynamics.integrate_components`: as accurate, cheaper with a current or waves, but
+            not the default's numbers; without a current or waves it is the default, bit for bit).
         action_mode: ``"wrench"`` or ``"thrusters"``.
         thruster_lag: Apply each thruster's first-order lag.
         thrusters: Thruster layout (None: the default layout).

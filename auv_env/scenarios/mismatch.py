@@ -73,22 +73,22 @@ class Mismatch:
         """Coefficients that receive a factor, in draw order."""
         return HYDRODYNAMIC_NAMES + (("mass",) if self.mass else ()) + (("I_z",) if self.I_z else ())
 
-    def factor(self, rng: np.random.Generator) -> float:
-        """One log-uniform factor on ``[1/k, k]``."""
+    def factors(self, rng: np.random.Generator, count: int) -> list[float]:
+        """``count`` independent log-uniform factors on ``[1/k, k]``, in one generator call.
+
+        The same numbers, in the same order, as ``count`` scalar draws: the generator fills the array draw by draw.
+        """
         log_k = math.log(self.k)
-        return math.exp(float(rng.uniform(-log_k, log_k)))
+        return [math.exp(u) for u in rng.uniform(-log_k, log_k, count).tolist()]
 
     def sample(self, plant: CoefficientSet, rng: np.random.Generator) -> tuple[CoefficientSet, float]:
         """The mismatched plant and the thrust gain (1.0 unless ``thrust_gain``), drawn only from ``rng``."""
         last = ""
         names = self.names
-        log_k = math.log(self.k)
         base = [getattr(plant, name) for name in names]
         count = len(names) + self.thrust_gain
         for _ in range(self.max_tries):
-            # One draw of all the factors: the same numbers, in the same order, as one factor() call per name (the
-            # generator fills an array draw by draw), at a fraction of the per-call cost of a reset.
-            factors = [math.exp(u) for u in rng.uniform(-log_k, log_k, count).tolist()]
+            factors = self.factors(rng, count)  # one call per try: a reset's cost, not one call per coefficient
             values = {name: value * f for name, value, f in zip(names, base, factors)}
             gain = factors[-1] if self.thrust_gain else 1.0
             try:
