@@ -27,7 +27,8 @@ holds the stage once, not the horizon's Jacobian. Without a compiler CasADi's vi
 Solver routes (``solver=``):
 
 * ``"rti"`` (default): real-time iterations of Gauss-Newton SQP on the multiple-shooting problem, warm-started from
-  the shifted previous trajectory (``rti_iterations`` QPs per control step; a step that raises the l1 merit is
+  the shifted previous trajectory (``rti_iterations`` QPs per control step, by default the task's
+  ``control_iterations``: 1 on most tasks, the classic RTI; a step that raises the l1 merit is
   halved, down to :data:`RTI_MIN_STEP`: undamped full steps can oscillate between two plans; a full ``gn`` solve at
   an episode's first step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves
   the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point, called
@@ -131,7 +132,8 @@ class MPCConfig:
         weights: Overrides of the task's ``control_weights`` and of :data:`GENERIC_WEIGHTS`.
         max_iter: Iteration cap: IPOPT iterations, or Gauss-Newton iterations of ``gn`` (and of ``rti`` when it
             has no warm start, at the first step of an episode).
-        rti_iterations: Gauss-Newton iterations per control step of ``rti`` (1 is the classic RTI).
+        rti_iterations: Gauss-Newton iterations per control step of ``rti`` (1 is the classic RTI); default: the
+            task's ``Task.control_iterations``.
         rti_tolerance: ``rti`` takes no further iteration once a step changes no control by more than this.
         jit: Compile the stage function to C with gcc (cached on disk, see :func:`compiled`); falls back to the VM.
         max_solve_time: A solve slower than this (s) counts as late and its plan is not used; default: no limit.
@@ -155,7 +157,7 @@ class MPCConfig:
     substeps: int | None = None
     weights: dict[str, float] = field(default_factory=dict)
     max_iter: int = 100
-    rti_iterations: int = 2
+    rti_iterations: int | None = None
     rti_tolerance: float = 1e-4
     jit: bool = True
     max_solve_time: float | None = None
@@ -177,7 +179,8 @@ class MPCConfig:
             raise ValueError(f"step must be positive, got {self.step!r}")
         if self.substeps is not None and not (isinstance(self.substeps, int) and self.substeps >= 1):
             raise ValueError(f"substeps must be a positive integer, got {self.substeps!r}")
-        if not (isinstance(self.rti_iterations, int) and self.rti_iterations >= 1):
+        if self.rti_iterations is not None and (isinstance(self.rti_iterations, bool) or not (
+                isinstance(self.rti_iterations, int) and self.rti_iterations >= 1)):
             raise ValueError(f"rti_iterations must be a positive integer, got {self.rti_iterations!r}")
         if isinstance(self.rti_tolerance, bool) or not (isinstance(self.rti_tolerance, (int, float))
                                                          and self.rti_tolerance >= 0):
@@ -214,6 +217,7 @@ class NMPC:
         if unknown:
             raise ValueError(f"unknown weight(s) {unknown} for task {self.task.name}; known: {sorted(defaults)}")
         self.weights = {**defaults, **config.weights}
+        self.rti_iterations = config.rti_iterations or self.task.control_iterations
         bad = [k for k, v in self.weights.items() if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0)]
         if bad:
             raise ValueError(f"weights {bad} must be non-negative numbers")
@@ -555,7 +559,7 @@ class NMPC:
         else:
             X, U = warm["X"].copy(), warm["U"].copy()
         cold = warm is None or self.config.solver == "gn"
-        iterations = self.config.max_iter if cold else self.config.rti_iterations
+        iterations = self.config.max_iter if cold else self.rti_iterations
         ok, it = True, 0
         data = self.qp_data(x0, X, U, P)
         for it in range(iterations):

@@ -141,6 +141,28 @@ def test_unknown_options_fail_at_construction():
         MPCController(env, oracle=True, adaptive=True)
     with pytest.raises(ValueError, match="rti_tolerance"):
         MPCController(env, rti_tolerance=-1.0)
+    for bad in (0, True, 1.5):
+        with pytest.raises(ValueError, match="rti_iterations"):
+            MPCController(env, rti_iterations=bad)
+
+
+@pytest.mark.parametrize(("env_id", "override", "qps"), [("auv_env/Waypoint-v1", None, 1),
+                                                          ("auv_env/StationKeeping-v2", None, 2),
+                                                          ("auv_env/Waypoint-v1", 2, 2)])
+def test_real_time_iterations_default_to_the_tasks(env_id, override, qps):
+    """A warm-started ``rti`` step takes the task's ``control_iterations`` QPs unless the config names a count
+    (tolerance 0: no early stop)."""
+    env = gym.make(env_id)
+    env.reset(seed=3)
+    controller = MPCController(env, rti_iterations=override, rti_tolerance=0.0)
+    assert controller.nmpc.rti_iterations == qps
+    view = controller.views[0]
+    controller.wrench(0, view)  # the episode's first solve: converged Gauss-Newton
+    calls = []
+    step = controller.nmpc.gn_step
+    controller.nmpc.gn_step = lambda *args: calls.append(1) or step(*args)
+    controller.wrench(0, view)
+    assert len(calls) == qps
 
 
 def test_rls_converges_to_the_plant_on_an_exciting_trajectory():

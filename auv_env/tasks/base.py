@@ -94,6 +94,10 @@ class Task:
     #: Default weights of the task's control cost (see :meth:`control_residuals`); ``None``: the task defines no
     #: control cost, and a model-predictive controller refuses it at construction.
     control_weights: Mapping[str, float] | None = None
+    #: Gauss-Newton iterations per control step a real-time NMPC takes on this task's cost (1: the classic real-time
+    #: iteration, one QP a step). A task whose iteration contracts slowly, so that one QP a step leaves the plan
+    #: measurably short of the optimum, asks for more (measured by ``benchmarks/mpc_speed.py``).
+    control_iterations: int = 1
     #: Names of the entries of one stage of the control reference (see :meth:`control_reference`).
     control_reference_names: tuple[str, ...] = ()
 

@@ -163,6 +163,9 @@ class StationKeepingTask(Task):
     control_weights = MappingProxyType({"position": 4.0, "depth": 4.0, "heading": 2.0, "velocity": 4.0,
                                         "yaw_rate": 2.0, "huber": 3.0})
     control_reference_names = ("target_x", "target_y", "target_z", "target_psi")
+    # Holding a point against the sway disturbance, the Gauss-Newton iteration contracts slowly (the second step is
+    # about half the first): one QP a step costs ~3 % more closed-loop cost than IPOPT, two ~1 %.
+    control_iterations = 2
 
     def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
                           t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
