@@ -163,8 +163,9 @@ class StationKeepingTask(Task):
     control_weights = MappingProxyType({"position": 4.0, "depth": 4.0, "heading": 2.0, "velocity": 4.0,
                                         "yaw_rate": 2.0, "huber": 3.0})
     control_reference_names = ("target_x", "target_y", "target_z", "target_psi")
-    # Holding a point against the sway disturbance, the Gauss-Newton iteration contracts slowly (the second step is
-    # about half the first): one QP a step costs ~3 % more closed-loop cost than IPOPT, two ~1 %.
+    # Holding a point, the Gauss-Newton iteration contracts slowly at N = 20 (the second step is about half the
+    # first): closed-loop cost over IPOPT's +11 % with one QP a step, +1-3 % with two, +2 % with three at 1.5x the
+    # time (benchmarks/mpc_speed.py, 5 x 100 steps; at N = 40 one QP a step is within 1 %).
     control_iterations = 2
 
     def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
