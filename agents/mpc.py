@@ -218,6 +218,10 @@ class NMPC:
             raise ValueError(f"unknown weight(s) {unknown} for task {self.task.name}; known: {sorted(defaults)}")
         self.weights = {**defaults, **config.weights}
         self.rti_iterations = config.rti_iterations or self.task.control_iterations
+        iterations = self.rti_iterations
+        if isinstance(iterations, bool) or not (isinstance(iterations, int) and iterations >= 1):
+            raise ValueError(f"task {self.task.name!r}: control_iterations must be a positive integer, got "
+                             f"{self.task.control_iterations!r}")
         bad = [k for k, v in self.weights.items() if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0)]
         if bad:
             raise ValueError(f"weights {bad} must be non-negative numbers")

@@ -131,6 +131,16 @@ def test_a_task_without_control_definition_fails_clearly():
         MPCController(env, jit=False)
 
 
+def test_a_task_with_a_bad_iteration_count_fails_clearly():
+    class BadTask(WaypointTask):
+        control_iterations = 0
+
+    env = gym.make("auv_env/Waypoint-v1")
+    env.unwrapped.simulation.task = BadTask()
+    with pytest.raises(ValueError, match="control_iterations must be a positive integer"):
+        MPCController(env, jit=False)
+
+
 def test_unknown_options_fail_at_construction():
     env = gym.make("auv_env/Waypoint-v1")
     with pytest.raises(ValueError, match="qp_solver"):
