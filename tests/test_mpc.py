@@ -156,13 +156,16 @@ def test_unknown_options_fail_at_construction():
             MPCController(env, rti_iterations=bad)
 
 
-@pytest.mark.parametrize(("env_id", "override", "qps"), [("auv_env/Waypoint-v1", None, 1),
-                                                          ("auv_env/StationKeeping-v2", None, 2),
-                                                          ("auv_env/Waypoint-v1", 2, 2)])
-def test_real_time_iterations_default_to_the_tasks(env_id, override, qps):
-    """A warm-started ``rti`` step takes the task's ``control_iterations`` QPs unless the config names a count
-    (tolerance 0: no early stop)."""
-    env = gym.make(env_id)
+@pytest.mark.parametrize(("task_iterations", "override", "qps"), [(None, None, 1), (3, None, 3), (3, 2, 2)])
+def test_real_time_iterations_default_to_the_tasks(task_iterations, override, qps):
+    """A warm-started ``rti`` step takes the task's ``control_iterations`` QPs (default 1) unless the config names
+    a count (tolerance 0: no early stop)."""
+    env = gym.make("auv_env/Waypoint-v1")
+    if task_iterations is not None:
+        class SlowTask(WaypointTask):
+            control_iterations = task_iterations
+
+        env.unwrapped.simulation.task = SlowTask()
     env.reset(seed=3)
     controller = MPCController(env, rti_iterations=override, rti_tolerance=0.0)
     assert controller.nmpc.rti_iterations == qps
@@ -274,6 +277,18 @@ def test_rti_closed_loop_cost_matches_ipopt_on_path_following():
     env = auv_env.make("auv_env/PathFollowing-v1", max_episode_steps=300)
     costs = {solver: _closed_loop_cost(env, MPCController(env, horizon=40, solver=solver), 1000, 40)
              for solver in ("ipopt", "rti")}
+    assert costs["rti"] < 1.03 * costs["ipopt"], costs
+
+
+def test_one_qp_a_step_matches_ipopt_on_station_keeping():
+    """StationKeeping, N = 20, 60 steps, one QP a step: with the task's terminal factor (20) the RTI's closed-loop
+    cost is within 3 % of IPOPT's (measured +1.6 %); with the MPC's generic factor (5) it was +5.2 % here, so the
+    terminal factor is what lets station keeping take one QP a step. ~6 s."""
+    env = auv_env.make("auv_env/StationKeeping-v2", max_episode_steps=300)
+    controllers = {solver: MPCController(env, horizon=20, solver=solver) for solver in ("ipopt", "rti")}
+    assert controllers["rti"].nmpc.rti_iterations == 1
+    assert controllers["rti"].nmpc.weights["terminal"] == env.unwrapped.simulation.task.control_weights["terminal"]
+    costs = {solver: _closed_loop_cost(env, mpc, 1000, 60) for solver, mpc in controllers.items()}
     assert costs["rti"] < 1.03 * costs["ipopt"], costs
 
 

@@ -159,14 +159,15 @@ class StationKeepingTask(Task):
         return ok if self.success_radius is None else ok & reached
 
     # -- control-relevant definition ----------------------------------------------------------------------------
-    #: Residual weights (squared in the cost); huber: distance (m) beyond which position costs grow linearly.
+    #: Residual weights (squared in the cost); huber: distance (m) beyond which position costs grow linearly;
+    #: terminal: the factor on the last stage (the MPC's generic default is 5).
     control_weights = MappingProxyType({"position": 4.0, "depth": 4.0, "heading": 2.0, "velocity": 4.0,
-                                        "yaw_rate": 2.0, "huber": 3.0})
+                                        "yaw_rate": 2.0, "huber": 3.0, "terminal": 20.0})
+    # Why terminal 20: a 2 s horizon (N = 20) is short for holding a point with an unactuated sway, so the terminal
+    # stage stands in for the cost-to-go. With the default 5, consecutive plans differed enough that one QP a step
+    # cost +3-5 % over IPOPT (two QPs were needed); with 20 the optimum itself is 8.6 % cheaper in closed loop and
+    # one QP a step is within 1.6 % of it (20 episodes x 100 steps, N = 20). At N = 40 the factor changes nothing.
     control_reference_names = ("target_x", "target_y", "target_z", "target_psi")
-    # Holding a point, the Gauss-Newton iteration contracts slowly at N = 20 (the second step is about half the
-    # first): closed-loop cost over IPOPT's +11 % with one QP a step, +1-3 % with two, +2 % with three at 1.5x the
-    # time (benchmarks/mpc_speed.py, 5 x 100 steps; at N = 40 one QP a step is within 1 %).
-    control_iterations = 2
 
     def control_reference(self, ops: Any, ref: Mapping[str, Any], progress: dict[str, Any], state: Sequence[float],
                           t: float, horizon: int, dt: float, weights: Mapping[str, float]) -> list[list[Any]]:
