@@ -272,6 +272,11 @@ def _schedule(value: Any) -> Any:
     return value
 
 
+#: SB3's Adam epsilon for the on-policy policies (``ActorCriticPolicy``), which it sets only when a config passes no
+#: ``optimizer_kwargs``; :func:`algorithm_kwargs` passes some (``fused``), so it restates it (tested against SB3).
+ON_POLICY_ADAM_EPS = 1e-5
+
+
 def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict[str, Any]:
     """The SB3 constructor arguments of a resolved config (schedules and action noise built)."""
     kwargs = copy.deepcopy({k: v for k, v in config.items() if k not in META_KEYS})  # SB3 mutates policy_kwargs
@@ -286,6 +291,13 @@ def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict
                 and noise["sigma"] >= 0):
             raise ConfigError(f"action_noise must be {{kind: normal, sigma: S >= 0}}, got {noise!r}")
         kwargs["action_noise"] = NormalActionNoise(np.zeros(action_dim), float(noise["sigma"]) * np.ones(action_dim))
+    policy_kwargs = kwargs.setdefault("policy_kwargs", {})
+    if "optimizer_class" not in policy_kwargs and "optimizer_kwargs" not in policy_kwargs:
+        # The same Adam, one fused kernel for all parameters instead of a loop over tensors: PyTorch only fuses by
+        # default on GPUs, and on these small MLPs the per-tensor loop was ~8 % of PPO's training time. SB3 gives
+        # on-policy Adam eps = 1e-5 only when no optimizer_kwargs are passed, so that default is kept here.
+        eps = {"eps": ON_POLICY_ADAM_EPS} if algo in ON_POLICY else {}
+        policy_kwargs["optimizer_kwargs"] = {"fused": True, **eps}
     return kwargs
 
 

@@ -5,12 +5,12 @@
 
 Each trial trains both configs with the same seed and budget, alternately (A B, then B A, ...) so that a change
 in machine load hits both: ``today`` is the config before issue 12 (16 native-vector envs, n_steps 256,
-batch 512, 10 epochs) and ``candidate`` the shipped ``agents/configs/ppo.yaml`` Waypoint entry with the
-``--candidate`` overrides. Throughput is environment steps per second of ``model.learn`` (collection and
-updates; no periodic evaluation); sample efficiency is the success rate of the final policy on the same fixed
-evaluation seeds, scored by ``agents.evaluate.run_episodes``. Prints per-trial rows, then medians, the steps/s
-ratio and the success rates. Run it on a quiet machine (2 cores: ``taskset -c 0,1``); ``--quick`` only checks
-that it works.
+batch 512, 10 epochs, SB3's per-tensor Adam) and ``candidate`` the shipped ``agents/configs/ppo.yaml`` Waypoint entry
+(with the fused Adam ``agents.training.algorithm_kwargs`` asks for) with the ``--candidate`` overrides. Throughput
+is environment steps per second of ``model.learn`` (collection and updates; no periodic evaluation); sample
+efficiency is the success rate of the final policy on the same fixed evaluation seeds, scored by
+``agents.evaluate.run_episodes``. Prints per-trial rows, then medians, the steps/s ratio and the success rates.
+Run it on a quiet machine (2 cores: ``taskset -c 0,1``); ``--quick`` only checks that it works.
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
         args.timesteps, args.trials, args.eval_episodes = 20_000, 1, 5
     import torch
 
-    from agents.training import ConfigError, load_config, parse_overrides
+    from agents.training import ON_POLICY_ADAM_EPS, ConfigError, load_config, parse_overrides
 
     torch.set_num_threads(1)
     try:
@@ -76,8 +76,12 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    # today's optimizer: SB3's own Adam (a loop over the tensors), which explicit optimizer_kwargs keep
+    configs["today"]["policy_kwargs"] = {**configs["today"]["policy_kwargs"],
+                                         "optimizer_kwargs": {"eps": ON_POLICY_ADAM_EPS}}
     for name, config in configs.items():
         shown = {k: config[k] for k in ("n_envs", "n_steps", "batch_size", "n_epochs", "learning_rate")}
+        shown["adam"] = "per-tensor" if "optimizer_kwargs" in config["policy_kwargs"] else "fused"
         print(f"{name}: {shown}")
     print(f"\n{ENV_ID}, {args.timesteps} steps per run, success on {args.eval_episodes} fixed seeds, "
           f"torch threads 1, {os.cpu_count()} CPUs visible\n")

@@ -308,3 +308,31 @@ def test_throughput_benchmark_runs_a_config():
     result = bench.train_once(config, seed=0, timesteps=64, episodes=1)
     assert result["steps"] == 64 and result["fps"] > 0 and 0 <= result["success"] <= 1
     assert load_config("ppo", bench.ENV_ID, overrides=bench.TODAY)["n_envs"] == 16
+
+
+@pytest.mark.parametrize("algo", ["ppo", "recurrent_ppo", "sac"])
+def test_adam_is_fused_and_otherwise_sb3s_own(algo):
+    """``algorithm_kwargs`` asks for the fused Adam (one kernel for all parameters) and keeps every other setting of
+    the Adam SB3 builds without it (on-policy eps 1e-5 included); a config's own optimizer_kwargs are left alone."""
+    from agents.runs import algorithm_class
+    from agents.training import algorithm_kwargs, make_training_env, wrap_env
+
+    env_id = "auv_env/Waypoint-v1"
+    config = load_config(algo, env_id, overrides=TINY_OFF if algo == "sac" else TINY)
+    venv = wrap_env(make_training_env(algo, env_id, config["n_envs"], 0, config["env_kwargs"]), algo, config, True)
+    ours = algorithm_kwargs(algo, config, 3)
+    plain = algorithm_kwargs(algo, config, 3)
+    del plain["policy_kwargs"]["optimizer_kwargs"]
+    models = [algorithm_class(algo)(env=venv, device="cpu", **kwargs) for kwargs in (ours, plain)]
+
+    def optimizers(model):
+        return [model.actor.optimizer, model.critic.optimizer] if algo == "sac" else [model.policy.optimizer]
+
+    for fused, reference in zip(*map(optimizers, models)):
+        assert type(fused) is type(reference)
+        group, ref = fused.param_groups[0], reference.param_groups[0]
+        assert group["fused"] is True and not ref["fused"]
+        for key in ("lr", "betas", "eps", "weight_decay", "amsgrad", "maximize"):
+            assert group[key] == ref[key], key
+    own = algorithm_kwargs(algo, {**config, "policy_kwargs": {"optimizer_kwargs": {"eps": 1e-3}}}, 3)
+    assert own["policy_kwargs"]["optimizer_kwargs"] == {"eps": 1e-3}
