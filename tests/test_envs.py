@@ -221,6 +221,7 @@ def test_episode_metrics_at_truncation(env_id):
     assert expected <= set(m)
     task = env.unwrapped.simulation.task
     assert {f"rms_{n}" for n in task.error_names} <= set(m)
+    assert task.comparison_metric_name() in m  # what a study compares controllers on
     assert m["duration"] == pytest.approx(0.2 * (k + 1))
     assert m["control_energy"] >= 0 and m["saturated_time"] == 0.0
 

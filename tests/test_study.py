@@ -234,10 +234,9 @@ def test_report_intervals_equal_direct_scipy(small_run):
                                                       ref.confidence_interval.high))
         assert cell["rms_distance_cvar"] == pytest.approx(x.max())  # worst 10 % of 4 episodes = the worst one
     for (a, b, scenario), (point, low, high) in results["improvement"].items():
-        xa = np.array([r["rms_distance"] for r in rows if (r["controller"], r["scenario"], r["stressor"]) ==
-                       (a, scenario, "")])
-        xb = np.array([r["rms_distance"] for r in rows if (r["controller"], r["scenario"], r["stressor"]) ==
-                       (b, scenario, "")])
+        # Waypoint's comparison metric: time to goal, an episode that never reached it the worst
+        xa, xb = (np.nan_to_num([r["time_to_goal"] for r in rows if (r["controller"], r["scenario"], r["stressor"])
+                                 == (c, scenario, "")], nan=np.inf) for c in (a, b))
         direct = np.mean((xa[:, None] < xb[None, :]) + 0.5 * (xa[:, None] == xb[None, :]))
         assert point == pytest.approx(direct)
         assert low <= point <= high
@@ -246,6 +245,19 @@ def test_report_intervals_equal_direct_scipy(small_run):
         values = [json.loads(v) for v, _ in entry["curve"]]
         broken = [v for v, s in zip(values, succ) if s < 0.9]
         assert entry["break_point"] == (json.dumps(broken[0]) if broken else None)
+
+
+def test_probability_of_improvement_counts_a_missing_value_as_the_worst():
+    from agents.study.report import comparison_metric, probability_of_improvement
+
+    # A reached the goal in 2 of 3 episodes, B in none: 6 of 9 pairs A better, 3 ties (both missing) count one half
+    a, b = np.array([10.0, 20.0, np.nan]), np.full(3, np.nan)
+    assert probability_of_improvement([(a, b)], 200)[0] == pytest.approx((6 + 0.5 * 3) / 9)
+    assert probability_of_improvement([(b, a)], 200)[0] == pytest.approx(0.5 * 3 / 9)
+    row = {"time_to_goal": 1.0, "rms_distance": 2.0, "rms_cross_track": 3.0, "rms_vertical": 4.0}
+    assert comparison_metric([{**row, "env_id": "auv_env/Waypoint-v1"}]) == "time_to_goal"
+    assert comparison_metric([{**row, "env_id": "auv_env/PathFollowing-v1"}]) == "rms_cross_track"
+    assert comparison_metric([{**row, "env_id": "not/Registered-v0"}]) == "rms_distance"  # the first error metric
 
 
 def test_oracle_normalised_scores_equal_direct_scipy(small_run):

@@ -13,8 +13,9 @@ Statistics (all from the stored episodes; every interval is 95 %):
 * sweeps: success and IQM error against the swept value (one line per controller, interval bands) and the break
   point, the smallest value where the success rate falls below 90 %;
 * probability of improvement P(A better than B) for the study's ``compare`` pairs: per task the Mann-Whitney
-  statistic ``U / (n m)`` on the error metric (ties count one half), averaged over tasks, with a stratified
-  bootstrap interval (rliable's definition);
+  statistic ``U / (n m)`` on the task's comparison metric (``Task.comparison_metric``: Waypoint's time to goal, the
+  first error metric elsewhere; a missing value counts as the worst; ties count one half), averaged over tasks,
+  with a stratified bootstrap interval (rliable's definition);
 * MPC solve times: distribution (median, p90, p99, max) and deadline misses against the study's ``deadline`` (s),
   by default each episode's env ``dt``.
 
@@ -100,8 +101,12 @@ def cvar_worst(values: Any, fraction: float = CVAR_FRACTION) -> float:
 
 def probability_of_improvement(pairs: list[tuple[np.ndarray, np.ndarray]], n_resamples: int
                                ) -> tuple[float, float, float]:
-    """P(A has a lower error than B), averaged over tasks; ``pairs`` = [(errors_A, errors_B) per task]."""
-    pairs = [(_finite(a), _finite(b)) for a, b in pairs]
+    """P(A has a lower metric than B), averaged over tasks; ``pairs`` = [(metric_A, metric_B) per task].
+
+    A missing (non-finite) value is the worst: an episode that never reached the goal has no time to goal, and
+    dropping it would credit the controller that failed.
+    """
+    pairs = [(_worst_if_missing(a), _worst_if_missing(b)) for a, b in pairs]
     pairs = [(a, b) for a, b in pairs if a.size and b.size]
     if not pairs:
         return (math.nan, math.nan, math.nan)
@@ -120,6 +125,29 @@ def probability_of_improvement(pairs: list[tuple[np.ndarray, np.ndarray]], n_res
     res = stats.bootstrap(tuple(flat), statistic, n_resamples=n_resamples, confidence_level=CONFIDENCE,
                           method="percentile", vectorized=True, rng=np.random.default_rng(0))
     return (point, float(res.confidence_interval.low), float(res.confidence_interval.high))
+
+
+def _worst_if_missing(values: Any) -> np.ndarray:
+    x = np.asarray(values, dtype=float).ravel()
+    return np.where(np.isfinite(x), x, np.inf)
+
+
+def comparison_metric(rows: list[dict[str, Any]]) -> str:
+    """The metric that compares controllers on one task's rows.
+
+    The task's ``Task.comparison_metric_name()`` if the rows' ``env_id`` is registered and they hold that column;
+    else their first error metric (:func:`task_metrics`).
+    """
+    import gymnasium as gym
+
+    import auv_env  # noqa: F401  (registers the ids)
+
+    env_id = rows[0].get("env_id")
+    if env_id in gym.registry:
+        name = gym.make(env_id).unwrapped.simulation.task.comparison_metric_name()
+        if name in rows[0]:
+            return name
+    return task_metrics(rows)[0]
 
 
 def task_metrics(rows: list[dict[str, Any]]) -> list[str]:
@@ -384,9 +412,12 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
 
     # probability of improvement
     if spec.get("compare"):
+        compared = {env: comparison_metric(env_rows) for (env,), env_rows in _group(base, "env").items()}
         lines += ["## Probability of improvement", "",
-                  "P(A's error metric is lower than B's on an episode), Mann-Whitney U / (n m) per task, averaged "
-                  "over the tasks, stratified bootstrap 95 % CI.", "",
+                  "P(A's metric is lower than B's on an episode), Mann-Whitney U / (n m) per task, averaged over the "
+                  "tasks, stratified bootstrap 95 % CI. The metric is the task's comparison metric (`Task."
+                  "comparison_metric`): " + ", ".join(f"{env.split('/')[-1]} `{m}`" for env, m in compared.items())
+                  + "; an episode without a value (never reached the goal) counts as the worst.", "",
                   "| A | B | level | tasks | P(A better) [95 % CI] |", "| --- | --- | --- | --- | --- |"]
         for a, b in spec["compare"]:
             for scenario in [s["name"] for s in spec["scenarios"]]:
@@ -394,8 +425,9 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
                 for env in envs:
                     ra, rb = by_cell.get((env, scenario, a)), by_cell.get((env, scenario, b))
                     if ra and rb:
-                        m = metrics_of[env][0]
-                        pairs.append((np.array([r[m] for r in ra], float), np.array([r[m] for r in rb], float)))
+                        m = compared[env]
+                        pairs.append((np.array([r.get(m, math.nan) for r in ra], float),
+                                      np.array([r.get(m, math.nan) for r in rb], float)))
                         tasks.append(env)
                 if not pairs:
                     continue

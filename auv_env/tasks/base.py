@@ -55,6 +55,10 @@ class Task:
     observation_spec: tuple[ObservationSpec, ...] = ()
     #: Tracking errors reported as ``rms_<name>`` episode metrics.
     error_names: tuple[str, ...] = ()
+    #: The episode metric (lower is better) on which two controllers are compared on this task, e.g. by a study's
+    #: probability of improvement; ``None``: ``rms_<first error name>``. An episode without a value (the
+    #: ``time_to_goal`` of one that never reached the goal) counts as the worst.
+    comparison_metric: str | None = None
     #: Whether reaching the goal ends the episode (``terminated``).
     success_terminates: bool = True
     #: Added to the reward on the step the goal is reached.
@@ -85,6 +89,10 @@ class Task:
     def episode_success(self, ops: Any, reached: Any, failed: Any, rms_errors: Mapping[str, Any]) -> Any:
         """Success flag reported at the end of an episode (default: the goal was reached, no failure)."""
         return reached & (failed == False)  # noqa: E712 - works on Python bools and numpy arrays
+
+    def comparison_metric_name(self) -> str:
+        """The episode metric that compares controllers on this task (:attr:`comparison_metric`)."""
+        return self.comparison_metric or f"rms_{self.error_names[0]}"
 
     def describe(self) -> dict[str, Any]:
         """The task's parameters as a plain dict."""

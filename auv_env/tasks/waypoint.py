@@ -46,6 +46,9 @@ class WaypointTask(Task):
         ObservationSpec("goal_bearing_cos", "cosine of the goal bearing relative to the heading", "-", 1.0),
     )
     error_names = ("distance",)
+    # The RMS distance to a goal is set mostly by how far away the goal starts (10-30 m), the same for every
+    # controller on a seed; how soon it is reached is what differs.
+    comparison_metric = "time_to_goal"
 
     def __init__(self, distance_range: Sequence[float] = (10.0, 30.0), depth_range: Sequence[float] = (5.0, 20.0),
                  goal_depth_change: Sequence[float] = (-5.0, 5.0), goal_depth_limits: Sequence[float] = (2.0, 40.0),
