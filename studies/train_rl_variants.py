@@ -70,8 +70,10 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
     Variant("sac", "sac", ("--perturbation", "0.2"), {"perturbation": 0.2}, 300_000, "sac",
             "SAC with +/-20 % coefficient randomisation (the shipped config)"),
 )}
-#: Pairs for the study's probability of improvement (same task, same training seed).
-COMPARE = (("ppo_rand", "ppo_nominal"), ("ppo_moderate", "ppo_nominal"), ("ppo_memory", "ppo_moderate"))
+#: Pairs for the study's probability of improvement (same task, same training seed); SAC against PPO on the same
+#: training distribution (+/-20 % coefficients) compares the algorithms alone.
+COMPARE = (("ppo_rand", "ppo_nominal"), ("ppo_moderate", "ppo_nominal"), ("ppo_memory", "ppo_moderate"),
+           ("sac", "ppo_rand"))
 
 
 class UsageError(ValueError):

@@ -1,0 +1,59 @@
+# Part 8 of the MPC-vs-RL study (studies/mpc_vs_rl.yaml): StationKeeping-v2, SAC against PPO trained on the same
+# distribution (+/-20 % coefficient randomisation, the OU sway disturbance), 5 SAC and 5 PPO training seeds, with the
+# nominal-model NMPC as the anchor, at every level and over current speed, plant mismatch, unknown loads and navigation
+# noise; 20 episodes per cell.
+#
+#   python studies/train_rl_variants.py --variants sac --envs StationKeeping --seeds 0,1,2,3,4 --timesteps 100000
+#   (seed 0 ran with --timesteps 300000 and was stopped with Ctrl-C at 195k steps; seeds 1-4 100k)
+#   (ppo_rand: python studies/train_rl_variants.py --variants ppo_rand --envs StationKeeping --timesteps 400000)
+#   python -m agents.study studies/mpc_vs_rl_part8.yaml --out studies/results/mpc_vs_rl_part8 --workers 2
+#   python -m agents.study report studies/results/mpc_vs_rl_part8
+name: mpc_vs_rl_part8
+description: >-
+  StationKeeping-v2: SAC and PPO, both trained with +/-20 % coefficient randomisation (5 and 5 training
+  seeds), and the nominal-model NMPC, at every level and over current speed, plant mismatch, unknown loads and
+  navigation noise. Episode i of every cell uses seed i.
+episodes: 20
+seed: 0
+controllers:
+  - {name: nmpc, type: mpc}
+  # ppo_rand: PPO with +/-20 % randomisation of the 12 hydrodynamic coefficients (the shipped config)
+  - {name: ppo-rand.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed0}
+  - {name: ppo-rand.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed1}
+  - {name: ppo-rand.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed2}
+  - {name: ppo-rand.StationKeeping.s3, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed3}
+  - {name: ppo-rand.StationKeeping.s4, path: ../runs/mpc_vs_rl/ppo_rand/StationKeeping-v2/seed4}
+  # sac: SAC with +/-20 % coefficient randomisation (the shipped config)
+  - {name: sac.StationKeeping.s0, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed0}
+  - {name: sac.StationKeeping.s1, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed1}
+  - {name: sac.StationKeeping.s2, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed2}
+  - {name: sac.StationKeeping.s3, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed3}
+  - {name: sac.StationKeeping.s4, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed4}
+envs:
+  - auv_env/StationKeeping-v2
+scenarios: [nominal, moderate, hard, extreme]
+sweeps:
+  - name: current-speed     # Gauss-Markov current (random direction per episode), mean speed in m/s
+    stressor: current.mean_speed
+    values: [0.0, 0.2, 0.4, 0.6]
+    base: {current: {kind: gauss_markov, speed_bounds: [0.0, 0.9]}}
+  - name: mismatch-k        # plant coefficients x log-uniform[1/k, k]; controllers keep the nominal set
+    stressor: mismatch
+    values: [1.0, 2.0, 3.0]
+  - name: unknown-load      # constant surge/heave/yaw loads up to this fraction of each axis' authority
+    stressor: loads
+    values: [0.0, 0.15, 0.3]
+  - name: navigation-noise  # auv_env.sensing presets (perfect = the truth is observed)
+    stressor: navigation
+    values: [perfect, hard, extreme]
+compare:
+  - [sac.StationKeeping.s0, ppo-rand.StationKeeping.s0]
+  - [sac.StationKeeping.s1, ppo-rand.StationKeeping.s1]
+  - [sac.StationKeeping.s2, ppo-rand.StationKeeping.s2]
+  - [sac.StationKeeping.s3, ppo-rand.StationKeeping.s3]
+  - [sac.StationKeeping.s4, ppo-rand.StationKeeping.s4]
+  - [sac.StationKeeping.s0, nmpc]
+  - [sac.StationKeeping.s1, nmpc]
+  - [sac.StationKeeping.s2, nmpc]
+  - [sac.StationKeeping.s3, nmpc]
+  - [sac.StationKeeping.s4, nmpc]
