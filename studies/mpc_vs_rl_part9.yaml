@@ -1,7 +1,7 @@
 # Part 9 of the MPC-vs-RL study (studies/mpc_vs_rl.yaml): PathFollowing-v1, SAC against PPO trained on the same
 # distribution (+/-20 % coefficient randomisation, the OU sway disturbance), 3 SAC and 5 PPO training seeds, with the
-# nominal-model NMPC as the anchor, at every level and over current speed, plant mismatch, unknown loads and navigation
-# noise; 20 episodes per cell.
+# nominal-model NMPC as the anchor, at every level and over current speed (to 0.8 m/s), plant mismatch, unknown loads
+# and navigation noise; 20 episodes per cell.
 #
 #   python studies/train_rl_variants.py --variants sac --envs PathFollowing --seeds 0,1,2 --timesteps 100000
 #   (seed 0 ran with --timesteps 300000 and was stopped with Ctrl-C at 100k steps)
@@ -33,7 +33,7 @@ scenarios: [nominal, moderate, hard, extreme]
 sweeps:
   - name: current-speed     # Gauss-Markov current (random direction per episode), mean speed in m/s
     stressor: current.mean_speed
-    values: [0.0, 0.2, 0.4, 0.6]
+    values: [0.0, 0.2, 0.4, 0.6, 0.8]
     base: {current: {kind: gauss_markov, speed_bounds: [0.0, 0.9]}}
   - name: mismatch-k        # plant coefficients x log-uniform[1/k, k]; controllers keep the nominal set
     stressor: mismatch
