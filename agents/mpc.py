@@ -28,7 +28,7 @@ Solver routes (``solver=``):
 
 * ``"rti"`` (default): real-time iterations of Gauss-Newton SQP on the multiple-shooting problem, warm-started from
   the shifted previous trajectory (``rti_iterations`` QPs per control step, by default the task's
-  ``control_iterations``: 1 on most tasks, the classic RTI; a step that raises the l1 merit is
+  ``control_iterations``: 1 on every shipped task, the classic RTI; a step that raises the l1 merit is
   halved, down to :data:`RTI_MIN_STEP`: undamped full steps can oscillate between two plans; a full ``gn`` solve at
   an episode's first step, with a backtracking line search on the l1 merit). ``qp_solver="hpipm"`` (default) solves
   the OCP-structured QP (states and controls, ``x0`` eliminated) with HPIPM's Riccati-based interior point, called
