@@ -15,7 +15,8 @@ previous control in the state makes the control-rate penalty stage-wise, so the 
 Cost. The task owns it (:meth:`auv_env.tasks.base.Task.control_residuals`, :meth:`~auv_env.tasks.base.Task.
 control_reference`, default weights ``Task.control_weights``): every stage cost is a sum of squared residuals, so the
 Gauss-Newton Hessian is exact in the residuals. This module adds only the generic terms: control effort, control rate
-and the terminal factor (:data:`GENERIC_WEIGHTS`). A task without a control definition fails at construction.
+and the terminal factor (:data:`GENERIC_WEIGHTS`, which a task's ``control_weights`` may override: StationKeeping sets
+its own terminal factor). A task without a control definition fails at construction.
 
 Build. ONE stage function ``(x_k, u_k, p_k) -> (x_{k+1}, A_k, B_k, r_k, Jx_k, Ju_k)`` (the gaps use the exact
 ``prediction_substeps`` step, the linearisation a quarter of the sub-steps, see ``_build_stage_functions``) and one

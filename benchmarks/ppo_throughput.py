@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
                                          "optimizer_kwargs": {"eps": ON_POLICY_ADAM_EPS}}
     for name, config in configs.items():
         shown = {k: config[k] for k in ("n_envs", "n_steps", "batch_size", "n_epochs", "learning_rate")}
-        shown["adam"] = "per-tensor" if "optimizer_kwargs" in config["policy_kwargs"] else "fused"
+        shown["optimizer_kwargs"] = config["policy_kwargs"].get("optimizer_kwargs", "fused (the default)")
         print(f"{name}: {shown}")
     print(f"\n{ENV_ID}, {args.timesteps} steps per run, success on {args.eval_episodes} fixed seeds, "
           f"torch threads 1, {os.cpu_count()} CPUs visible\n")

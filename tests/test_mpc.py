@@ -283,13 +283,16 @@ def test_rti_closed_loop_cost_matches_ipopt_on_path_following():
 def test_one_qp_a_step_matches_ipopt_on_station_keeping():
     """StationKeeping, N = 20, 60 steps, one QP a step: with the task's terminal factor (20) the RTI's closed-loop
     cost is within 3 % of IPOPT's (measured +1.6 %); with the MPC's generic factor (5) it was +5.2 % here, so the
-    terminal factor is what lets station keeping take one QP a step. ~6 s."""
+    terminal factor is what lets station keeping take one QP a step (checked too). ~12 s."""
     env = auv_env.make("auv_env/StationKeeping-v2", max_episode_steps=300)
     controllers = {solver: MPCController(env, horizon=20, solver=solver) for solver in ("ipopt", "rti")}
     assert controllers["rti"].nmpc.rti_iterations == 1
     assert controllers["rti"].nmpc.weights["terminal"] == env.unwrapped.simulation.task.control_weights["terminal"]
     costs = {solver: _closed_loop_cost(env, mpc, 1000, 60) for solver, mpc in controllers.items()}
     assert costs["rti"] < 1.03 * costs["ipopt"], costs
+    generic = {solver: _closed_loop_cost(env, MPCController(env, horizon=20, solver=solver, weights={"terminal": 5.0}),
+                                         1000, 60) for solver in ("ipopt", "rti")}
+    assert generic["rti"] > 1.03 * generic["ipopt"], generic  # the negative control: the factor is what matters
 
 
 def test_direct_hpipm_data_and_step_match_references():

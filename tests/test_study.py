@@ -258,6 +258,10 @@ def test_probability_of_improvement_counts_a_missing_value_as_the_worst():
     assert comparison_metric([{**row, "env_id": "auv_env/Waypoint-v1"}]) == "time_to_goal"
     assert comparison_metric([{**row, "env_id": "auv_env/PathFollowing-v1"}]) == "rms_cross_track"
     assert comparison_metric([{**row, "env_id": "not/Registered-v0"}]) == "rms_distance"  # the first error metric
+    from auv_env.tasks.base import Task
+
+    with pytest.raises(ValueError, match="neither a comparison_metric nor error_names"):
+        Task().comparison_metric_name()
 
 
 def test_oracle_normalised_scores_equal_direct_scipy(small_run):

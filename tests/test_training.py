@@ -310,7 +310,7 @@ def test_throughput_benchmark_runs_a_config():
     assert load_config("ppo", bench.ENV_ID, overrides=bench.TODAY)["n_envs"] == 16
 
 
-@pytest.mark.parametrize("algo", ["ppo", "recurrent_ppo", "sac"])
+@pytest.mark.parametrize("algo", ["ppo", "recurrent_ppo", "sac", "td3"])
 def test_adam_is_fused_and_otherwise_sb3s_own(algo):
     """``algorithm_kwargs`` asks for the fused Adam (one kernel for all parameters) and keeps every other setting of
     the Adam SB3 builds without it (on-policy eps 1e-5 included); a config's own optimizer_kwargs are left alone."""
@@ -318,7 +318,7 @@ def test_adam_is_fused_and_otherwise_sb3s_own(algo):
     from agents.training import algorithm_kwargs, make_training_env, wrap_env
 
     env_id = "auv_env/Waypoint-v1"
-    config = load_config(algo, env_id, overrides=TINY_OFF if algo == "sac" else TINY)
+    config = load_config(algo, env_id, overrides=TINY if algo in ("ppo", "recurrent_ppo") else TINY_OFF)
     venv = wrap_env(make_training_env(algo, env_id, config["n_envs"], 0, config["env_kwargs"]), algo, config, True)
     ours = algorithm_kwargs(algo, config, 3)
     plain = algorithm_kwargs(algo, config, 3)
@@ -326,7 +326,7 @@ def test_adam_is_fused_and_otherwise_sb3s_own(algo):
     models = [algorithm_class(algo)(env=venv, device="cpu", **kwargs) for kwargs in (ours, plain)]
 
     def optimizers(model):
-        return [model.actor.optimizer, model.critic.optimizer] if algo == "sac" else [model.policy.optimizer]
+        return [model.actor.optimizer, model.critic.optimizer] if algo in ("sac", "td3") else [model.policy.optimizer]
 
     for fused, reference in zip(*map(optimizers, models)):
         assert type(fused) is type(reference)

@@ -144,7 +144,9 @@ def comparison_metric(rows: list[dict[str, Any]]) -> str:
 
     env_id = rows[0].get("env_id")
     if env_id in gym.registry:
-        name = gym.make(env_id).unwrapped.simulation.task.comparison_metric_name()
+        env = gym.make(env_id)
+        name = env.unwrapped.simulation.task.comparison_metric_name()
+        env.close()
         if name in rows[0]:
             return name
     return task_metrics(rows)[0]

@@ -92,7 +92,11 @@ class Task:
 
     def comparison_metric_name(self) -> str:
         """The episode metric that compares controllers on this task (:attr:`comparison_metric`)."""
-        return self.comparison_metric or f"rms_{self.error_names[0]}"
+        if self.comparison_metric:
+            return self.comparison_metric
+        if not self.error_names:
+            raise ValueError(f"task {self.name!r} has neither a comparison_metric nor error_names to compare on")
+        return f"rms_{self.error_names[0]}"
 
     def describe(self) -> dict[str, Any]:
         """The task's parameters as a plain dict."""

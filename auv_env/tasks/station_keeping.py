@@ -165,7 +165,7 @@ class StationKeepingTask(Task):
                                         "yaw_rate": 2.0, "huber": 3.0, "terminal": 20.0})
     # Why terminal 20: a 2 s horizon (N = 20) is short for holding a point with an unactuated sway, so the terminal
     # stage stands in for the cost-to-go. With the default 5, consecutive plans differed enough that one QP a step
-    # cost +3-5 % over IPOPT (two QPs were needed); with 20 the optimum itself is 8.6 % cheaper in closed loop and
+    # cost +3-11 % over IPOPT (two QPs were needed); with 20 the optimum itself is 8.6 % cheaper in closed loop and
     # one QP a step is within 1.6 % of it (20 episodes x 100 steps, N = 20). At N = 40 the factor changes nothing.
     control_reference_names = ("target_x", "target_y", "target_z", "target_psi")
 
