@@ -293,8 +293,8 @@ def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict
         kwargs["action_noise"] = NormalActionNoise(np.zeros(action_dim), float(noise["sigma"]) * np.ones(action_dim))
     policy_kwargs = kwargs.setdefault("policy_kwargs", {})
     if "optimizer_class" not in policy_kwargs and "optimizer_kwargs" not in policy_kwargs:
-        # The same Adam, one fused kernel for all parameters instead of a loop over tensors: PyTorch only fuses by
-        # default on GPUs, and on these small MLPs the per-tensor loop was ~8 % of PPO's training time. SB3 gives
+        # The same Adam, one fused kernel for all parameters instead of a loop over tensors: PyTorch's CPU default is
+        # the loop, and on these small MLPs it was ~8 % of PPO's training time. SB3 gives
         # on-policy Adam eps = 1e-5 only when no optimizer_kwargs are passed, so that default is kept here.
         eps = {"eps": ON_POLICY_ADAM_EPS} if algo in ON_POLICY else {}
         policy_kwargs["optimizer_kwargs"] = {"fused": True, **eps}
