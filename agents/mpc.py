@@ -90,8 +90,11 @@ QP_SOLVERS = ("hpipm", "hpipm-casadi", "daqp", "qpoases", "osqp", "qrqp", "proxq
 GENERIC_WEIGHTS = {"effort": 0.5, "rate": 2.0, "terminal": 5.0}
 #: Weight of the shooting gaps (l1) in the merit function of the Gauss-Newton line search.
 MERIT_PENALTY = 1e3
-#: Residual tolerances of the direct HPIPM route (stationarity, equality, inequality, complementarity).
-DIRECT_HPIPM_TOLERANCE = 1e-6
+#: Residual tolerances of the direct HPIPM route (stationarity, equality, inequality, complementarity). 1e-5 rather
+#: than 1e-6: one interior-point iteration fewer on many steps (4-15 % of a step), controls within 1e-2 of 1e-6's
+#: from the same warm start (median 0) and the closed-loop costs equal to 5 digits on all four tasks; the RTI's own
+#: error against the converged optimum is larger (1e-4 had moved controls by 5e-2).
+DIRECT_HPIPM_TOLERANCE = 1e-5
 #: Stages per block of the direct HPIPM route's partial condensing (HPIPM's own): the Riccati recursion then runs on
 #: ceil(N / 4) stages of 12 controls, closer to the 15 states (cheaper per IPM iteration: 1.1-1.5x measured).
 DIRECT_HPIPM_BLOCK = 4

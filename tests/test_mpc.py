@@ -300,7 +300,7 @@ def test_direct_hpipm_data_and_step_match_references():
     (to rounding), and the direct HPIPM step (only controls and bounded states boxed; tolerance 1e-10) equals the
     exact solution of the same QP by an active-set solver (CasADi's qrqp on the sparse QP of the hpipm-casadi
     route) within 1e-5 (states: relative, thrusts are in N), with a depth bound that binds. Measured: 1.7e-6
-    (1.7e-5 at HPIPM's 1e-8, CasADi's HPIPM interface 6e-5, the default 1e-6 4e-4)."""
+    (1.7e-5 at HPIPM's 1e-8, CasADi's HPIPM interface 6e-5, 4e-4 at 1e-6; the default is 1e-5)."""
     env = gym.make("auv_env/Waypoint-v1", disturbance=None)
     env.reset(seed=3)
     z = float(env.unwrapped.state[2])
