@@ -91,6 +91,31 @@ def test_gauss_newton_routes_agree_with_ipopt(warm_problems, qp_solver):
             np.testing.assert_allclose(sol["U"][:, 0], ipopt_action, atol=tol)
 
 
+def test_default_qp_tolerance_keeps_the_real_time_step(warm_problems):
+    """A warm-started RTI step with the direct HPIPM route's default tolerance (``DIRECT_HPIPM_TOLERANCE``, 1e-5)
+    equals the same step solved to 1e-10 within 1e-3 in the normalised controls, far inside the RTI's own 0.05 from
+    the converged optimum (measured on these problems: 8e-5; at tolerance 1e-3 3e-4, at 1e-2 4e-3, which fails)."""
+    env, problems = warm_problems
+    tight = {"hpipm": {f"tol_{k}": 1e-10 for k in ("stat", "eq", "ineq", "comp")}}
+    default, exact = (MPCController(env, horizon=10, solver="rti", solver_options=o) for o in ({}, tight))
+    worst = 0.0
+    for state, forces, u_prev, t, _ in problems:
+        steps = []
+        for mpc in (default, exact):
+            nmpc = mpc.nmpc
+            x0 = np.concatenate([state, forces, u_prev])
+            refs = np.asarray(env.unwrapped.simulation.task.control_reference(
+                FLOAT_OPS, env.unwrapped.reference, {}, state.tolist(), t, nmpc.N, nmpc.dt, nmpc.weights))
+            P = nmpc.parameters(refs, mpc.theta, np.zeros(2))
+            warm, ok, _ = exact.nmpc.solve(x0, P, None)  # the same converged start for both
+            assert ok
+            sol, ok, _ = nmpc.solve(x0, P, warm)
+            assert ok
+            steps.append(sol["U"][:, 0])
+        worst = max(worst, float(np.abs(steps[0] - steps[1]).max()))
+    assert worst < 1e-3, worst
+
+
 def test_coefficients_are_parameters_no_recompilation(tmp_path, monkeypatch):
     """Switching the coefficient set (oracle on randomised plants, or explicitly) changes the plan, not the build:
     no new compiled library appears, and a switch plus a solve costs a small fraction of the (cached) build."""
