@@ -1,7 +1,7 @@
-# The MPC-vs-RL robustness study (issue 12): model-based controllers and five RL variants x 5 training seeds on
+# The MPC-vs-RL robustness study (issue 12): model-based controllers and six RL variants x 5 training seeds on
 # all four tasks x the four scenario levels, plus one-stressor sweeps, 100 episodes per cell.
 #
-#   python studies/train_rl_variants.py --jobs 2           # first: the 100 run folders named below (resumable)
+#   python studies/train_rl_variants.py --jobs 2           # first: the 120 run folders named below (resumable)
 #   python -m agents.study studies/mpc_vs_rl.yaml --out runs/study_mpc_vs_rl --workers 2      # [--resume]
 #   python -m agents.study report runs/study_mpc_vs_rl    # report.md, figures/, episodes.csv
 #
@@ -15,13 +15,13 @@
 #   the training script writes); tests/test_mpc_vs_rl_study.py checks they agree.
 # Policy paths are relative to this file's folder: ../runs/mpc_vs_rl = runs/mpc_vs_rl under the repository.
 # Size: 4 tasks x (4 levels + 19 sweep values) x 100 episodes = 9,200 episodes per model-based controller and
-# 2,300 per policy, 266,800 in all; roughly 35-100 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
+# 2,300 per policy, 312,800 in all; roughly 40-100 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
 # 2/3 of it), so run it in parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
 name: mpc_vs_rl
 description: >-
-  NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and five RL variants (PPO nominal,
+  NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and six RL variants (PPO nominal,
   PPO with +/-20 % coefficient randomisation, PPO on the moderate level, recurrent PPO on the moderate level,
-  SAC with +/-20 % randomisation; 5 training seeds each) on every task and level, and sweeps of current speed,
+  SAC with +/-20 % randomisation, SAC on the moderate level; 5 training seeds each) on every task and level, and sweeps of current speed,
   coefficient mismatch, unknown load and navigation noise. Episode i of every cell uses seed i.
 episodes: 100
 seed: 0
@@ -136,6 +136,27 @@ controllers:
   - {name: sac.StationKeeping.s2, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed2}
   - {name: sac.StationKeeping.s3, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed3}
   - {name: sac.StationKeeping.s4, path: ../runs/mpc_vs_rl/sac/StationKeeping-v2/seed4}
+  # sac_moderate: SAC on the moderate level's distribution (the same as ppo_moderate's)
+  - {name: sac-moderate.Waypoint.s0, path: ../runs/mpc_vs_rl/sac_moderate/Waypoint-v1/seed0}
+  - {name: sac-moderate.Waypoint.s1, path: ../runs/mpc_vs_rl/sac_moderate/Waypoint-v1/seed1}
+  - {name: sac-moderate.Waypoint.s2, path: ../runs/mpc_vs_rl/sac_moderate/Waypoint-v1/seed2}
+  - {name: sac-moderate.Waypoint.s3, path: ../runs/mpc_vs_rl/sac_moderate/Waypoint-v1/seed3}
+  - {name: sac-moderate.Waypoint.s4, path: ../runs/mpc_vs_rl/sac_moderate/Waypoint-v1/seed4}
+  - {name: sac-moderate.PathFollowing.s0, path: ../runs/mpc_vs_rl/sac_moderate/PathFollowing-v1/seed0}
+  - {name: sac-moderate.PathFollowing.s1, path: ../runs/mpc_vs_rl/sac_moderate/PathFollowing-v1/seed1}
+  - {name: sac-moderate.PathFollowing.s2, path: ../runs/mpc_vs_rl/sac_moderate/PathFollowing-v1/seed2}
+  - {name: sac-moderate.PathFollowing.s3, path: ../runs/mpc_vs_rl/sac_moderate/PathFollowing-v1/seed3}
+  - {name: sac-moderate.PathFollowing.s4, path: ../runs/mpc_vs_rl/sac_moderate/PathFollowing-v1/seed4}
+  - {name: sac-moderate.DepthHeading.s0, path: ../runs/mpc_vs_rl/sac_moderate/DepthHeading-v3/seed0}
+  - {name: sac-moderate.DepthHeading.s1, path: ../runs/mpc_vs_rl/sac_moderate/DepthHeading-v3/seed1}
+  - {name: sac-moderate.DepthHeading.s2, path: ../runs/mpc_vs_rl/sac_moderate/DepthHeading-v3/seed2}
+  - {name: sac-moderate.DepthHeading.s3, path: ../runs/mpc_vs_rl/sac_moderate/DepthHeading-v3/seed3}
+  - {name: sac-moderate.DepthHeading.s4, path: ../runs/mpc_vs_rl/sac_moderate/DepthHeading-v3/seed4}
+  - {name: sac-moderate.StationKeeping.s0, path: ../runs/mpc_vs_rl/sac_moderate/StationKeeping-v2/seed0}
+  - {name: sac-moderate.StationKeeping.s1, path: ../runs/mpc_vs_rl/sac_moderate/StationKeeping-v2/seed1}
+  - {name: sac-moderate.StationKeeping.s2, path: ../runs/mpc_vs_rl/sac_moderate/StationKeeping-v2/seed2}
+  - {name: sac-moderate.StationKeeping.s3, path: ../runs/mpc_vs_rl/sac_moderate/StationKeeping-v2/seed3}
+  - {name: sac-moderate.StationKeeping.s4, path: ../runs/mpc_vs_rl/sac_moderate/StationKeeping-v2/seed4}
 envs:
   - auv_env/Waypoint-v1
   - auv_env/PathFollowing-v1
@@ -246,4 +267,25 @@ compare:
   - [sac.StationKeeping.s2, ppo-rand.StationKeeping.s2]
   - [sac.StationKeeping.s3, ppo-rand.StationKeeping.s3]
   - [sac.StationKeeping.s4, ppo-rand.StationKeeping.s4]
+  # same task and training seed: SAC vs PPO, both trained on the moderate level's distribution
+  - [sac-moderate.Waypoint.s0, ppo-moderate.Waypoint.s0]
+  - [sac-moderate.Waypoint.s1, ppo-moderate.Waypoint.s1]
+  - [sac-moderate.Waypoint.s2, ppo-moderate.Waypoint.s2]
+  - [sac-moderate.Waypoint.s3, ppo-moderate.Waypoint.s3]
+  - [sac-moderate.Waypoint.s4, ppo-moderate.Waypoint.s4]
+  - [sac-moderate.PathFollowing.s0, ppo-moderate.PathFollowing.s0]
+  - [sac-moderate.PathFollowing.s1, ppo-moderate.PathFollowing.s1]
+  - [sac-moderate.PathFollowing.s2, ppo-moderate.PathFollowing.s2]
+  - [sac-moderate.PathFollowing.s3, ppo-moderate.PathFollowing.s3]
+  - [sac-moderate.PathFollowing.s4, ppo-moderate.PathFollowing.s4]
+  - [sac-moderate.DepthHeading.s0, ppo-moderate.DepthHeading.s0]
+  - [sac-moderate.DepthHeading.s1, ppo-moderate.DepthHeading.s1]
+  - [sac-moderate.DepthHeading.s2, ppo-moderate.DepthHeading.s2]
+  - [sac-moderate.DepthHeading.s3, ppo-moderate.DepthHeading.s3]
+  - [sac-moderate.DepthHeading.s4, ppo-moderate.DepthHeading.s4]
+  - [sac-moderate.StationKeeping.s0, ppo-moderate.StationKeeping.s0]
+  - [sac-moderate.StationKeeping.s1, ppo-moderate.StationKeeping.s1]
+  - [sac-moderate.StationKeeping.s2, ppo-moderate.StationKeeping.s2]
+  - [sac-moderate.StationKeeping.s3, ppo-moderate.StationKeeping.s3]
+  - [sac-moderate.StationKeeping.s4, ppo-moderate.StationKeeping.s4]
 oracle: nmpc-oracle

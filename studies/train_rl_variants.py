@@ -1,7 +1,7 @@
 """Train every RL variant of the MPC-vs-RL study (``studies/mpc_vs_rl.yaml``) with train.py, resumably.
 
     python studies/train_rl_variants.py --dry-run              # the train.py commands, one per line
-    python studies/train_rl_variants.py --jobs 2               # all 5 variants x 4 tasks x 5 seeds (days on 2 cores)
+    python studies/train_rl_variants.py --jobs 2               # all 6 variants x 4 tasks x 5 seeds (days on 2 cores)
     python studies/train_rl_variants.py --variants ppo_nominal,sac --envs StationKeeping --seeds 0,1
     python studies/train_rl_variants.py --resume               # continue interrupted runs; finished ones are skipped
     python studies/train_rl_variants.py --print-study          # the study's controller and compare entries (YAML)
@@ -69,11 +69,14 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
             "recurrent PPO (sb3-contrib, LSTM; agents/configs/recurrent_ppo.yaml) on the moderate distribution"),
     Variant("sac", "sac", ("--perturbation", "0.2"), {"perturbation": 0.2}, 300_000, "sac",
             "SAC with +/-20 % coefficient randomisation (the shipped config)"),
+    Variant("sac_moderate", "sac", ("--scenario", "moderate", "--randomization", "null"),
+            {"scenario": "moderate", **_NOMINAL}, 300_000, "sac-moderate",
+            "SAC on the moderate level's distribution (the same as ppo_moderate's)"),
 )}
 #: Pairs for the study's probability of improvement (same task, same training seed); SAC against PPO on the same
-#: training distribution (+/-20 % coefficients) compares the algorithms alone.
+#: training distribution (+/-20 % coefficients, or the moderate level) compares the algorithms alone.
 COMPARE = (("ppo_rand", "ppo_nominal"), ("ppo_moderate", "ppo_nominal"), ("ppo_memory", "ppo_moderate"),
-           ("sac", "ppo_rand"))
+           ("sac", "ppo_rand"), ("sac_moderate", "ppo_moderate"))
 
 
 class UsageError(ValueError):
