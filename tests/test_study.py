@@ -247,6 +247,34 @@ def test_report_intervals_equal_direct_scipy(small_run):
         assert entry["break_point"] == (json.dumps(broken[0]) if broken else None)
 
 
+def test_family_summary_pools_the_runs_of_a_family(small_run):
+    from agents.study.report import family_summary
+
+    rows = _rows(small_run)
+    spec = json.loads(Store(small_run).study_info()["spec"])
+    # the two controllers as two training seeds of one variant, and the same pair once more as single families
+    renamed = {"pid": "x.s0", "pid-slow": "x.s1"}
+    pooled_rows = [{**r, "controller": renamed[r["controller"]]} for r in rows]
+    pooled_spec = {**spec, "controllers": [{**c, "name": renamed[c["name"]]} for c in spec["controllers"]]}
+    lines, pooled = family_summary(pooled_rows, pooled_spec)
+    _, single = family_summary(rows, spec)
+    assert "| x (2 runs) |" in "\n".join(lines)
+    columns = ["nominal", "mismatch", "disturbance.std 1.0", "disturbance.std 6.0"]
+    assert {k[1] for k in pooled} == set(columns) and {k[2] for k in pooled} == {"x"}
+    for label in columns:
+        cell, a, b = pooled[("Waypoint-v1", label, "x")], *(single[("Waypoint-v1", label, c)] for c in renamed)
+        assert cell["n"] == a["n"] + b["n"] == 8
+        assert cell["member_success"] == [a["success"], b["success"]]
+        assert cell["success"] == pytest.approx((a["success"] + b["success"]) / 2)
+        assert cell["success_ci"] == pytest.approx(_wilson(round(8 * cell["success"]), 8))
+        scenario, stressor, value = ((label, "", "") if " " not in label else
+                                     ("nominal", "disturbance.std", label.split()[1]))
+        times = [r["time_to_goal"] for r in rows if (r["scenario"], r["stressor"], r["value"]) ==
+                 (scenario, stressor, value) and np.isfinite(r["time_to_goal"])]
+        assert cell["metric"] == "time_to_goal"  # Waypoint's comparison metric: median over the goals reached
+        assert (cell["median"] == pytest.approx(np.median(times))) if times else math.isnan(cell["median"])
+
+
 def test_probability_of_improvement_counts_a_missing_value_as_the_worst():
     from agents.study.report import comparison_metric, probability_of_improvement
 

@@ -162,6 +162,72 @@ def task_metrics(rows: list[dict[str, Any]]) -> list[str]:
 
 
 # -- the report -----------------------------------------------------------------------------------------------
+def _numeric(sweep: dict[str, Any]) -> bool:
+    return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in sweep["values"])
+
+
+def sweep_values(sweep: dict[str, Any]) -> list[tuple[str, Any]]:
+    """A sweep's values in plotting order (numbers ascending, others as given): (the store's text, the value)."""
+    pairs = [(json.dumps(v, sort_keys=True, separators=(",", ":")), v) for v in sweep["values"]]
+    return sorted(pairs, key=lambda pair: pair[1]) if _numeric(sweep) else pairs
+
+
+def family(controller: str) -> str:
+    """A controller's family: its name before the first ``.`` (the training seeds of one RL variant share one)."""
+    return controller.split(".", 1)[0]
+
+
+def family_summary(rows: list[dict[str, Any]], spec: dict[str, Any]) -> tuple[list[str], dict[tuple, dict]]:
+    """Per task, one row per controller family and one column per level and sweep value (markdown and numbers).
+
+    A cell pools the episodes of the family's controllers: success rate with its Wilson interval, the members'
+    own success rates (their spread is the training seeds'), and the median of the task's comparison metric
+    over the episodes that have a value (a time to goal only where the goal was reached).
+    """
+    columns = [(s["name"], s["name"], "", "") for s in spec["scenarios"]]
+    for sweep in spec["sweeps"]:
+        columns += [(f"{sweep['name']} {value}", sweep["scenario"], sweep["stressor"], stored)
+                    for stored, value in sweep_values(sweep)]
+    cells = _group(rows, "env", "scenario", "stressor", "value", "controller")
+    lines: list[str] = []
+    results: dict[tuple, dict] = {}
+    for env in [e["name"] for e in spec["envs"]]:
+        env_rows = [r for r in rows if r["env"] == env]
+        if not env_rows:
+            continue
+        metric = comparison_metric(env_rows)
+        families: dict[str, list[str]] = {}
+        for ctrl in (c["name"] for c in spec["controllers"]):
+            if any(r["controller"] == ctrl for r in env_rows):
+                families.setdefault(family(ctrl), []).append(ctrl)
+        present = [c for c in columns if any(k[:4] == (env, *c[1:]) for k in cells)]
+        lines += [f"### {env}", "", "| family | " + " | ".join(c[0] for c in present) + " |",
+                  "| --- |" + " --- |" * len(present)]
+        for name, members in families.items():
+            texts = []
+            for label, scenario, stressor, value in present:
+                per_member = [cells.get((env, scenario, stressor, value, m), []) for m in members]
+                pooled = [r for member_rows in per_member for r in member_rows]
+                if not pooled:
+                    texts.append("-")
+                    continue
+                k = int(sum(float(r["success"]) >= 0.5 for r in pooled))
+                rates = [sum(float(r["success"]) >= 0.5 for r in m) / len(m) for m in per_member if m]
+                values = _finite([r.get(metric, math.nan) for r in pooled])
+                median = float(np.median(values)) if values.size else math.nan
+                results[(env, label, name)] = {"n": len(pooled), "success": k / len(pooled),
+                                               "success_ci": wilson(k, len(pooled)), "member_success": rates,
+                                               "metric": metric, "median": median}
+                spread = f" ({min(rates):.0%}-{max(rates):.0%})" if len(rates) > 1 and min(rates) < max(rates) else ""
+                texts.append(f"{k / len(pooled):.0%}{spread} / {_fmt(median)}")
+            runs = f" ({len(members)} runs)" if len(members) > 1 else ""
+            lines.append(f"| {name}{runs} | " + " | ".join(texts) + " |")
+        lines += ["", f"Cells: success pooled over the family's runs (the range of the runs' own rates in brackets "
+                  f"where they differ) / median `{metric}`"
+                  + (" over the episodes that reached the goal" if metric == "time_to_goal" else "") + ".", ""]
+    return lines, results
+
+
 def _fmt(x: float, digits: int = 3) -> str:
     return "-" if not np.isfinite(x) else f"{x:.{digits}g}"
 
@@ -244,6 +310,9 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
               "Wilson for success, percentile bootstrap (scipy.stats.bootstrap, stratified over tasks for "
               "aggregates) for IQM and probability of improvement. CVaR = mean of the worst 10 % of episodes.", ""]
     results: dict[str, Any] = {"cells": {}, "sweeps": {}, "improvement": {}, "solve_times": {}, "normalised": {}}
+    family_lines, results["families"] = family_summary(rows, spec)
+    if family_lines:
+        lines += ["## Summary by controller family", "", *family_lines]
     base = [r for r in rows if r["stressor"] == ""]
     by_cell = _group(base, "env", "scenario", "controller")
     metrics_of = {env: task_metrics(env_rows) for (env,), env_rows in _group(rows, "env").items()}
@@ -347,10 +416,8 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
     # sweeps
     for sweep in spec["sweeps"]:
         sweep_rows = [r for r in rows if r["stressor"] == sweep["stressor"] and r["scenario"] == sweep["scenario"]]
-        values = [json.dumps(v, sort_keys=True, separators=(",", ":")) for v in sweep["values"]]
-        numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in sweep["values"])
-        order = sorted(range(len(values)), key=lambda i: sweep["values"][i]) if numeric else range(len(values))
-        values = [values[i] for i in order]
+        values = [stored for stored, _ in sweep_values(sweep)]
+        numeric = _numeric(sweep)
         for env in envs:
             env_rows = [r for r in sweep_rows if r["env"] == env]
             if not env_rows:
@@ -419,7 +486,8 @@ def build_report(rows: list[dict[str, Any]], spec: dict[str, Any], n_resamples: 
                   "P(A's metric is lower than B's on an episode), Mann-Whitney U / (n m) per task, averaged over the "
                   "tasks, stratified bootstrap 95 % CI. The metric is the task's comparison metric (`Task."
                   "comparison_metric`): " + ", ".join(f"{env.split('/')[-1]} `{m}`" for env, m in compared.items())
-                  + "; an episode without a value (never reached the goal) counts as the worst.", "",
+                  + "; an episode without a value (a time to goal where the goal was never reached) counts as the "
+                  "worst.", "",
                   "| A | B | level | tasks | P(A better) [95 % CI] |", "| --- | --- | --- | --- | --- |"]
         for a, b in spec["compare"]:
             for scenario in [s["name"] for s in spec["scenarios"]]:
