@@ -177,6 +177,9 @@ BAD = [
     ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "sweeps": [{"stressor": "perturbation",
                                                                            "values": {"start": 0, "num": 3}}]},
      "sweeps[0].values.stop"),
+    ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "sweeps": [  # the store could not tell them apart
+        {"name": "low", "stressor": "perturbation", "values": [0.1]},
+        {"name": "high", "stressor": "perturbation", "values": [0.3]}]}, "sweeps[1]: sweeps[0] already varies"),
     ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "compare": [["pid", "ppo"]]}, "compare[0]"),
     ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "deadline": -1}, "deadline"),
     ({"controllers": ["pid"], "envs": ["auv_env/Waypoint-v1"], "oracle": "nmpc"}, "oracle"),
@@ -264,15 +267,31 @@ def test_family_summary_pools_the_runs_of_a_family(small_run):
     for label in columns:
         cell, a, b = pooled[("Waypoint-v1", label, "x")], *(single[("Waypoint-v1", label, c)] for c in renamed)
         assert cell["n"] == a["n"] + b["n"] == 8
-        assert cell["member_success"] == [a["success"], b["success"]]
+        assert cell["member_success"] == {"x.s0": a["success"], "x.s1": b["success"]}
         assert cell["success"] == pytest.approx((a["success"] + b["success"]) / 2)
-        assert cell["success_ci"] == pytest.approx(_wilson(round(8 * cell["success"]), 8))
         scenario, stressor, value = ((label, "", "") if " " not in label else
                                      ("nominal", "disturbance.std", label.split()[1]))
         times = [r["time_to_goal"] for r in rows if (r["scenario"], r["stressor"], r["value"]) ==
                  (scenario, stressor, value) and np.isfinite(r["time_to_goal"])]
         assert cell["metric"] == "time_to_goal"  # Waypoint's comparison metric: median over the goals reached
         assert (cell["median"] == pytest.approx(np.median(times))) if times else math.isnan(cell["median"])
+    # columns in the spec's order, sweep values ascending; a cell missing a run says so
+    header = next(line for line in lines if line.startswith("| family |"))
+    assert header == "| family | " + " | ".join(columns) + " |"
+    partial = [r for r in pooled_rows if not (r["controller"] == "x.s1" and r["scenario"] == "mismatch")]
+    lines, cells = family_summary(partial, pooled_spec)
+    assert cells[("Waypoint-v1", "mismatch", "x")]["member_success"] == {"x.s0": single[("Waypoint-v1", "mismatch",
+                                                                                        "pid")]["success"]}
+    row = next(line for line in lines if line.startswith("| x (2 runs) |")).split(" | ")
+    assert "[1 of 2 runs]" in row[2] and "runs]" not in row[1]
+
+
+def test_sweep_values_are_in_plotting_order():
+    from agents.study.report import sweep_values
+
+    assert sweep_values({"values": [0.3, 0.0, 0.15]}) == [("0.0", 0.0), ("0.15", 0.15), ("0.3", 0.3)]
+    assert sweep_values({"values": ["perfect", "hard", "moderate"]}) == [('"perfect"', "perfect"),
+                                                                        ('"hard"', "hard"), ('"moderate"', "moderate")]
 
 
 def test_probability_of_improvement_counts_a_missing_value_as_the_worst():

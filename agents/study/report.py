@@ -17,7 +17,11 @@ Statistics (all from the stored episodes; every interval is 95 %):
   first error metric elsewhere; a missing value counts as the worst; ties count one half), averaged over tasks,
   with a stratified bootstrap interval (rliable's definition);
 * MPC solve times: distribution (median, p90, p99, max) and deadline misses against the study's ``deadline`` (s),
-  by default each episode's env ``dt``.
+  by default each episode's env ``dt``;
+* a summary by controller family (the training seeds of an RL variant, :func:`family_summary`): per level and sweep
+  value the pooled success, the range of the runs' own rates and the median comparison metric - point values only,
+  since the runs' episodes share their seeds and are not independent draws (the per-controller tables above carry
+  the intervals).
 
 The bootstrap uses a fixed generator (seed 0), so the report is reproducible from the store.
 """
@@ -180,9 +184,11 @@ def family(controller: str) -> str:
 def family_summary(rows: list[dict[str, Any]], spec: dict[str, Any]) -> tuple[list[str], dict[tuple, dict]]:
     """Per task, one row per controller family and one column per level and sweep value (markdown and numbers).
 
-    A cell pools the episodes of the family's controllers: success rate with its Wilson interval, the members'
-    own success rates (their spread is the training seeds'), and the median of the task's comparison metric
-    over the episodes that have a value (a time to goal only where the goal was reached).
+    A cell pools the episodes of the family's controllers: the success rate, the members' own success rates (their
+    spread is the training seeds'; a cell that lacks some members, as a partial study may, says how many it has),
+    and the median of the task's comparison metric over the episodes that have a value (a time to goal only where
+    the goal was reached - read it beside the success rate). No interval: the members play the same episode seeds,
+    so pooled episodes are not independent draws.
     """
     columns = [(s["name"], s["name"], "", "") for s in spec["scenarios"]]
     for sweep in spec["sweeps"]:
@@ -206,20 +212,22 @@ def family_summary(rows: list[dict[str, Any]], spec: dict[str, Any]) -> tuple[li
         for name, members in families.items():
             texts = []
             for label, scenario, stressor, value in present:
-                per_member = [cells.get((env, scenario, stressor, value, m), []) for m in members]
-                pooled = [r for member_rows in per_member for r in member_rows]
+                per_member = {m: cells[key] for m in members if (key := (env, scenario, stressor, value, m)) in cells}
+                pooled = [r for member_rows in per_member.values() for r in member_rows]
                 if not pooled:
                     texts.append("-")
                     continue
                 k = int(sum(float(r["success"]) >= 0.5 for r in pooled))
-                rates = [sum(float(r["success"]) >= 0.5 for r in m) / len(m) for m in per_member if m]
+                rates = {m: sum(float(r["success"]) >= 0.5 for r in m_rows) / len(m_rows)
+                         for m, m_rows in per_member.items()}
                 values = _finite([r.get(metric, math.nan) for r in pooled])
                 median = float(np.median(values)) if values.size else math.nan
-                results[(env, label, name)] = {"n": len(pooled), "success": k / len(pooled),
-                                               "success_ci": wilson(k, len(pooled)), "member_success": rates,
+                results[(env, label, name)] = {"n": len(pooled), "success": k / len(pooled), "member_success": rates,
                                                "metric": metric, "median": median}
-                spread = f" ({min(rates):.0%}-{max(rates):.0%})" if len(rates) > 1 and min(rates) < max(rates) else ""
-                texts.append(f"{k / len(pooled):.0%}{spread} / {_fmt(median)}")
+                low, high = min(rates.values()), max(rates.values())
+                spread = f" ({low:.0%}-{high:.0%})" if low < high else ""
+                partial = f" [{len(rates)} of {len(members)} runs]" if len(rates) < len(members) else ""
+                texts.append(f"{k / len(pooled):.0%}{spread}{partial} / {_fmt(median)}")
             runs = f" ({len(members)} runs)" if len(members) > 1 else ""
             lines.append(f"| {name}{runs} | " + " | ".join(texts) + " |")
         lines += ["", f"Cells: success pooled over the family's runs (the range of the runs' own rates in brackets "

@@ -475,6 +475,13 @@ def _study(data: Any, base: Path) -> Study:
     _unique([s.name for s in scenarios], "scenarios")
     sweeps = tuple(_sweep(s, f"sweeps[{i}]", {s.name for s in scenarios}) for i, s in enumerate(raw_sweeps))
     _unique([s.name for s in sweeps], "sweeps")
+    # the store keys an episode by (scenario, stressor, value): two such sweeps would share (and mix) their cells
+    first: dict[tuple[str, str], int] = {}
+    for i, sweep in enumerate(sweeps):
+        j = first.setdefault((sweep.scenario, sweep.stressor), i)
+        if j != i:
+            raise StudyError(f"sweeps[{i}]: sweeps[{j}] already varies {sweep.stressor!r} from scenario "
+                             f"{sweep.scenario!r}; merge their values into one sweep")
     if not scenarios and not sweeps:
         raise StudyError("scenarios: empty and no sweeps; the study has no cells")
     names = [c.name for c in controllers]
