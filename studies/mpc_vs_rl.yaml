@@ -15,7 +15,7 @@
 #   the training script writes); tests/test_mpc_vs_rl_study.py checks they agree.
 # Policy paths are relative to this file's folder: ../runs/mpc_vs_rl = runs/mpc_vs_rl under the repository.
 # Size: 4 tasks x (4 levels + 19 sweep values) x 100 episodes = 9,200 episodes per model-based controller and
-# 2,300 per policy, 312,800 in all; roughly 40-100 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
+# 2,300 per policy, 312,800 in all; roughly 40-110 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
 # 2/3 of it), so run it in parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
 name: mpc_vs_rl
 description: >-

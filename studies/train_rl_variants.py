@@ -74,7 +74,8 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
             "SAC on the moderate level's distribution (the same as ppo_moderate's)"),
 )}
 #: Pairs for the study's probability of improvement (same task, same training seed); SAC against PPO on the same
-#: training distribution (+/-20 % coefficients, or the moderate level) compares the algorithms alone.
+#: training distribution (+/-20 % coefficients, or the moderate level) compares the algorithms, each at its own
+#: budget (the variants' timesteps).
 COMPARE = (("ppo_rand", "ppo_nominal"), ("ppo_moderate", "ppo_nominal"), ("ppo_memory", "ppo_moderate"),
            ("sac", "ppo_rand"), ("sac_moderate", "ppo_moderate"))
 
