@@ -15,7 +15,8 @@ finished (``complete``/``trained``) with at least the requested steps is skipped
 failed, killed, or finished with fewer steps than now requested) is continued with ``train.py --resume`` only when
 ``--resume`` is given, and otherwise refused. Every run is checked with ``agents.training.plan_run`` before the first
 one starts, so a mistake prints one line ``error: ...`` (exit status 2) and leaves nothing behind. Logs go to
-``<root>/logs/``. Ctrl-C stops the runs in flight (train.py saves them); ``--resume`` continues.
+``<root>/logs/``. Ctrl-C or SIGTERM stops the runs in flight (one SIGINT each: train.py saves the run);
+``--resume`` continues.
 """
 
 from __future__ import annotations
@@ -388,6 +389,37 @@ def summary(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple[int, 
 
 
 # -- running --------------------------------------------------------------------------------------------------
+def _raise_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
+def _stop_runs(active: list[tuple[Run, subprocess.Popen, Any, float]]) -> None:
+    """One SIGINT to each run still going (train.py saves it and exits), then wait for them.
+
+    The runs have sessions of their own, so a Ctrl-C or a SIGTERM reaches this process only and each run gets
+    exactly one signal from here (a second one would stop it at once, unsaved); another Ctrl-C while waiting passes
+    that second signal on. A run that has not exited after 120 s is killed.
+    """
+    for _, proc, _, _ in active:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+    deadline = time.time() + 120
+    for _, proc, log, _ in active:
+        while True:
+            try:
+                proc.wait(timeout=max(deadline - time.time(), 0.1))
+                break
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+                break
+            except KeyboardInterrupt:
+                for _, other, _, _ in active:
+                    if other.poll() is None:
+                        other.send_signal(signal.SIGINT)
+        log.close()
+
+
 def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     """Run the planned train.py processes, ``jobs`` at a time; returns the exit status."""
     todo = [r for r in runs if r.action != "skip"]
@@ -397,6 +429,7 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     interrupted = False
     print(f"{len(todo)} runs to train, {len(runs) - len(todo)} finished; logs in {_display(log_dir)}", flush=True)
     queue = list(todo)
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
         while queue or active:
             while queue and len(active) < jobs:
@@ -405,7 +438,8 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
                 log.write(f"\n$ {shown_command(run)}\n")
                 log.flush()
                 print(f"start  {_display(run.folder)} ({run.action}, {run.done} -> {run.steps} steps)", flush=True)
-                proc = subprocess.Popen(command(run), stdout=log, stderr=subprocess.STDOUT)  # paths: from here
+                # paths relative to here; a session of its own: signals come from this process, once (_stop_runs)
+                proc = subprocess.Popen(command(run), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
                 active.append((run, proc, log, time.time()))
             time.sleep(0.5)
             for item in list(active):
@@ -418,14 +452,11 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
                 print(f"{status} {_display(run.folder)} in {time.time() - started:.0f} s", flush=True)
                 if proc.returncode != 0:
                     failed.append(run)
-    except KeyboardInterrupt:  # the children got the same SIGINT: train.py saves each run, then exits
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: each run in flight saves itself, --resume continues
         interrupted = True
-        for _, proc, log, _ in active:
-            try:
-                proc.wait(timeout=120)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-            log.close()
+        _stop_runs(active)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     if interrupted:
         print("error: interrupted; continue with: python studies/train_rl_variants.py --resume (same options)",
               file=sys.stderr)

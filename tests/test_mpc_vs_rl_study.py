@@ -2,10 +2,14 @@
 
 import importlib.util
 import json
+import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -245,6 +249,42 @@ def test_ray_backend_runs_each_command_as_a_task(tmp_path, capsys, monkeypatch):
         assert script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v1", seed).is_dir()
         log = (tmp_path / "logs" / f"sac_Waypoint-v1_seed{seed}.log").read_text()
         assert f"--seed {seed}" in log and f"trained {seed}" in log
+
+
+def test_an_interrupt_reaches_each_run_once(tmp_path, capsys, monkeypatch):
+    # stand-in runs that note their session and every SIGINT, and exit (as train.py does, after saving) on the first
+    def stand_in(run):
+        note = tmp_path / f"seed{run.seed}.txt"
+        code = ("import os, signal, sys, time\n"
+                f"note = open({str(note)!r}, 'a', buffering=1)\n"
+                "note.write(f'session {os.getsid(0)}\\n')\n"
+                "def stop(signum, frame):\n"
+                "    note.write('SIGINT\\n'); time.sleep(0.5); sys.exit(130)\n"
+                "signal.signal(signal.SIGINT, stop)\n"
+                "time.sleep(60)\n")
+        return [sys.executable, "-c", code]
+
+    monkeypatch.setattr(script, "command", stand_in)
+
+    def interrupt_when_both_started():
+        deadline = time.time() + 30
+        while time.time() < deadline and not all((tmp_path / f"seed{k}.txt").exists() for k in (0, 1)):
+            time.sleep(0.05)
+        time.sleep(0.2)
+        os.kill(os.getpid(), signal.SIGTERM)  # as a scheduler would; the launcher treats it as Ctrl-C
+
+    before = signal.getsignal(signal.SIGTERM)
+    threading.Thread(target=interrupt_when_both_started, daemon=True).start()
+    started = time.time()
+    code, out, err = _run_script(["--variants", "sac", "--envs", "Waypoint", "--seeds", "0-2", "--root",
+                                  tmp_path / "runs", "--jobs", "2"], capsys)
+    assert code == 130 and "--resume" in err and time.time() - started < 30
+    assert out.count("start ") == 2  # seed 2 never started
+    for seed in (0, 1):
+        lines = (tmp_path / f"seed{seed}.txt").read_text().splitlines()
+        assert lines[0] != f"session {os.getsid(0)}"  # its own session: a terminal's Ctrl-C reaches the launcher only
+        assert lines[1:] == ["SIGINT"]  # exactly one signal, from the launcher
+    assert signal.getsignal(signal.SIGTERM) is before  # restored
 
 
 def test_summary_reports_success_per_seed_and_steps_to_90_percent(tmp_path, capsys):
