@@ -330,15 +330,19 @@ def run_result(folder: Path) -> dict[str, Any] | None:
     """One run's training record: status, steps, learning time and its evaluation history (None if not started).
 
     ``to_solved`` is the first evaluation step with success >= 90 % (None if never); its learning time is the
-    run's ``learn_seconds`` scaled by that step's share of the steps (evaluations included, as they ran).
+    run's learning time - ``learn_seconds`` of every segment, a resumed run's earlier ones in ``history`` included -
+    scaled by that step's share of the steps (evaluations included, as they ran).
     """
     import numpy as np
 
     meta = _read_meta(folder)
     if meta is None:
         return None
+    seconds = meta.get("learn_seconds")
+    if seconds is not None:
+        seconds += sum(float(h.get("learn_seconds") or 0.0) for h in meta.get("history") or [])
     result: dict[str, Any] = {"status": meta.get("status"), "steps": int(meta.get("timesteps") or 0),
-                              "learn_seconds": meta.get("learn_seconds"), "evaluations": 0, "final": None,
+                              "learn_seconds": seconds, "evaluations": 0, "final": None,
                               "best": None, "to_solved": None, "seconds_to_solved": None}
     try:
         with np.load(folder / "evaluations.npz") as data:
@@ -429,7 +433,8 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     interrupted = False
     print(f"{len(todo)} runs to train, {len(runs) - len(todo)} finished; logs in {_display(log_dir)}", flush=True)
     queue = list(todo)
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    # SIGINT too: a launcher started in the background by a script inherits SIGINT ignored, as train.py's runs would
+    previous = {signum: signal.signal(signum, _raise_interrupt) for signum in (signal.SIGINT, signal.SIGTERM)}
     try:
         while queue or active:
             while queue and len(active) < jobs:
@@ -456,7 +461,8 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
         interrupted = True
         _stop_runs(active)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
     if interrupted:
         print("error: interrupted; continue with: python studies/train_rl_variants.py --resume (same options)",
               file=sys.stderr)

@@ -273,7 +273,7 @@ def test_an_interrupt_reaches_each_run_once(tmp_path, capsys, monkeypatch):
         time.sleep(0.2)
         os.kill(os.getpid(), signal.SIGTERM)  # as a scheduler would; the launcher treats it as Ctrl-C
 
-    before = signal.getsignal(signal.SIGTERM)
+    before = signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGINT)
     threading.Thread(target=interrupt_when_both_started, daemon=True).start()
     started = time.time()
     code, out, err = _run_script(["--variants", "sac", "--envs", "Waypoint", "--seeds", "0-2", "--root",
@@ -284,7 +284,7 @@ def test_an_interrupt_reaches_each_run_once(tmp_path, capsys, monkeypatch):
         lines = (tmp_path / f"seed{seed}.txt").read_text().splitlines()
         assert lines[0] != f"session {os.getsid(0)}"  # its own session: a terminal's Ctrl-C reaches the launcher only
         assert lines[1:] == ["SIGINT"]  # exactly one signal, from the launcher
-    assert signal.getsignal(signal.SIGTERM) is before  # restored
+    assert (signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGINT)) == before  # restored
 
 
 def test_summary_reports_success_per_seed_and_steps_to_90_percent(tmp_path, capsys):
@@ -305,6 +305,11 @@ def test_summary_reports_success_per_seed_and_steps_to_90_percent(tmp_path, caps
     assert first["final"] == 1.0 and first["best"] == 1.0
     assert script.run_result(script.run_folder(tmp_path, "ppo_nominal", env_id, 1))["to_solved"] is None
     assert script.run_result(script.run_folder(tmp_path, "ppo_nominal", env_id, 2)) is None
+    # a resumed run: its learning time is every segment's (the meta's learn_seconds is the last one's)
+    meta_path = script.run_folder(tmp_path, "ppo_nominal", env_id, 0) / "meta.json"
+    meta = json.loads(meta_path.read_text())
+    meta_path.write_text(json.dumps({**meta, "learn_seconds": 50.0, "history": [{"learn_seconds": 150.0}]}))
+    assert script.run_result(meta_path.parent)["seconds_to_solved"] == pytest.approx(150.0)
     assert script.main(["--summary", "--variants", "ppo_nominal", "--envs", "StationKeeping", "--root",
                         str(tmp_path)]) == 0
     row = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ppo_nominal")]
