@@ -372,8 +372,9 @@ def test_mpc_solve_times_per_episode_and_deadline_misses(tmp_path):
     times = [np.array(json.loads(r["solve_times"])) for r in rows]
     for row, t in zip(rows, times):
         assert row["solve_count"] == row["steps"] == t.size == 10
-        assert row["solve_time_median"] == pytest.approx(np.median(t))
-        assert row["solve_time_max"] == pytest.approx(t.max())
+        assert np.array_equal(t, np.round(t, 7))  # stored to 1e-7 s; the row's statistics are from the full times
+        assert row["solve_time_median"] == pytest.approx(np.median(t), rel=0, abs=0.5e-7)
+        assert row["solve_time_max"] == pytest.approx(t.max(), rel=0, abs=0.5e-7)
         assert row["solver_solves"] == 10
     spec = json.loads(Store(tmp_path / "mpc").study_info()["spec"])
     _, results = build_report(rows, spec, n_resamples=100)

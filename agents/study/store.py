@@ -6,9 +6,10 @@ Tables:
     ``episodes``: one row per finished episode, committed as it arrives: ``controller, env, env_id, scenario,
         stressor, value`` (canonical JSON of the swept value, ``""`` without a sweep), ``value_num`` (the value as a
         number where it is one), ``episode, seed, success, return, steps, wall_time, dt, solve_times`` (JSON list of
-        the MPC's per-step solve times, NULL for other controllers), ``worker`` (host:pid), ``finished`` and one REAL
-        column per episode metric and per-episode solver statistic (``rms_distance``, ``solve_time_median``, ...),
-        added as they first appear. ``(controller, env, scenario, stressor, value, episode)`` is unique.
+        the MPC's per-step solve times in s, to 1e-7 s; NULL for other controllers), ``worker`` (host:pid),
+        ``finished`` and one REAL column per episode metric and per-episode solver statistic (``rms_distance``,
+        ``solve_time_median``, ..., from the unrounded times), added as they first appear. ``(controller, env,
+        scenario, stressor, value, episode)`` is unique.
 """
 
 from __future__ import annotations
@@ -31,6 +32,9 @@ FIXED_COLUMNS = {
     "seed": "INTEGER NOT NULL", "success": "REAL", "return": "REAL", "steps": "INTEGER", "wall_time": "REAL",
     "dt": "REAL", "solve_times": "TEXT", "worker": "TEXT", "finished": "TEXT",
 }
+#: Solve times are stored to 1e-7 s: a tenth of a microsecond is far below their run-to-run spread, and the full
+#: float repr would double the database (an NMPC episode stores one time per step).
+SOLVE_TIME_DIGITS = 7
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
@@ -85,7 +89,8 @@ class Store:
         value = json.loads(key[4]) if key[4] else None
         numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
         record.update(env_id=env_id, value_num=float(value) if numeric else None, worker=worker,
-                      solve_times=None if solve_times is None else json.dumps(solve_times),
+                      solve_times=None if solve_times is None else json.dumps(
+                          [round(t, SOLVE_TIME_DIGITS) for t in solve_times]),
                       finished=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"))
         for name, v in row.items():
             if name in ("episode",):
