@@ -1,7 +1,7 @@
 """Why PPO misses Waypoint goals under unknown loads where SAC does not (study part 10): the command near the goal.
 
     python studies/waypoint_loads.py [--study studies/mpc_vs_rl_part10.yaml] [--episodes 40]
-        [--controllers ppo-nominal.Waypoint.s0,sac.Waypoint.s0,...]
+        [--controllers ppo-nominal.Waypoint.s0,sac.Waypoint.s0,...] [--gain G]
 
 For each learned controller of the study (its run folders under ``runs/``, trained with
 ``studies/train_rl_variants.py``) on the study's ``nominal`` cell and its unknown-load cell, this runs the study's
@@ -14,7 +14,8 @@ that command under the load and the success under it (scipy).
 
 A memoryless policy has no integral action: near the goal its command shrinks with the distance, and under a
 constant load the vehicle stops where the two balance. Whether that point lies inside the success radius depends on
-how hard the policy pushes there; this measures it.
+how hard the policy pushes there; this measures it. ``--gain G`` tests it: every command is multiplied by ``G``
+(then clipped to [-1, 1]) before it reaches the env, a stiffer version of the same policy.
 """
 
 from __future__ import annotations
@@ -34,15 +35,18 @@ NEAR = 3.0  # m: "near the goal"
 class _GoalLog(gym.Wrapper):
     """Records the distance to the goal and the largest normalised command at every step (Waypoint tasks)."""
 
-    def __init__(self, env: gym.Env) -> None:
+    def __init__(self, env: gym.Env, gain: float = 1.0) -> None:
         super().__init__(env)
-        self.episodes: list[tuple[np.ndarray, np.ndarray]] = []
+        self.gain = gain
+        self.episodes: list[tuple[list[float], list[float]]] = []  # (distances, commands)
 
     def reset(self, **kwargs: Any) -> Any:
         self.episodes.append(([], []))
         return self.env.reset(**kwargs)
 
     def step(self, action: Any) -> Any:
+        if self.gain != 1.0:
+            action = np.clip(self.gain * np.asarray(action), -1.0, 1.0)
         out = self.env.step(action)
         ref, s = self.env.unwrapped.reference, self.env.unwrapped.state
         distance = np.sqrt((ref["goal_x"] - s[0]) ** 2 + (ref["goal_y"] - s[1]) ** 2 + (ref["goal_z"] - s[2]) ** 2)
@@ -63,10 +67,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=40)
     parser.add_argument("--controllers", default=None, help="comma-separated study controller names (default: "
                         "every learned controller of the study)")
+    parser.add_argument("--gain", type=float, default=1.0, help="multiply every command by this (then clip)")
     args = parser.parse_args(argv)
     try:
         if args.episodes < 1:
             raise UsageError(f"--episodes must be at least 1, got {args.episodes}")
+        if not args.gain > 0.0 or not np.isfinite(args.gain):
+            raise UsageError(f"--gain must be a positive number, got {args.gain}")
         study = load_study(args.study)
         tasks = [t for t in study.tasks() if t["controller"]["kind"] == "policy" and t["episode"] == 0
                  and t["env_id"].split("/")[-1].startswith("Waypoint")
@@ -89,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'controller':28s} {'cell':10s} success  final distance of misses (m)  mean max|a| within {NEAR:g} m")
     under_load: list[tuple[float, float]] = []
     for task in tasks:
-        env = _GoalLog(make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"]))
+        env = _GoalLog(make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"]), args.gain)
         policy = load_user_policy(task["controller"]["path"], env)
         rows = run_episodes(policy, env, args.episodes, task["seed"])["rows"]
         success = np.array([r["success"] for r in rows], dtype=float)

@@ -4,6 +4,7 @@ import importlib.util
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 
 import auv_env
@@ -56,5 +57,16 @@ def test_mistakes_are_one_line_with_status_2(tmp_path, capsys):
     assert err.count("\n") == 1 and "nope not a learned Waypoint controller" in err and "ppo-a" in err
     assert script.main(["--study", str(study), "--episodes", "0"]) == 2
     assert "--episodes must be at least 1" in capsys.readouterr().err
+    assert script.main(["--study", str(study), "--gain", "nan"]) == 2
+    assert "--gain must be a positive number" in capsys.readouterr().err
     assert script.main(["--study", str(tmp_path / "missing.yaml")]) == 2
     assert capsys.readouterr().err.startswith("error: ")
+
+
+def test_gain_scales_and_clips_the_command_the_env_gets():
+    log = _script()._GoalLog
+    for gain, expected in ((1.0, 0.6), (1.5, 0.9), (2.0, 1.0)):
+        env = log(auv_env.make("auv_env/Waypoint-v1"), gain)
+        env.reset(seed=0)
+        env.step(np.array([0.3, -0.6, 0.1], dtype=np.float32))
+        assert env.episodes[-1][1] == [pytest.approx(expected)]
