@@ -209,6 +209,16 @@ class AUVEnv(gym.Env[np.ndarray, np.ndarray]):
         return dict(self._episode.ref)
 
     @property
+    def progress(self) -> dict[str, Any]:
+        """The task's progress in the current episode, from the true state (a copy; truth, for analysis).
+
+        What the task carries from step to step and rewards on, e.g. Waypoint's ``distance`` to the goal (m); see
+        the task's ``init_progress`` and ``evaluate``.
+        """
+        self._require_reset()
+        return dict(self._sim_state.progress)
+
+    @property
     def thruster_forces(self) -> np.ndarray:
         """Thrust each thruster delivers now (N), the state of the thruster lag (a copy)."""
         self._require_reset()

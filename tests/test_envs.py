@@ -206,6 +206,20 @@ def test_documented_attributes_and_info():
     assert len(u.tau) == 3
 
 
+def test_progress_is_the_tasks_from_the_true_state():
+    env = auv_env.make("auv_env/Waypoint-v1", navigation="hard")  # the observation comes from an estimate
+    env.reset(seed=3)
+    u = env.unwrapped
+    assert u.progress == {"distance": pytest.approx(u.reference["initial_distance"])}
+    for _ in range(5):
+        env.step(np.array([1.0, 0.2, -0.3]))
+    s, ref = u.state, u.reference
+    goal = np.array([ref["goal_x"], ref["goal_y"], ref["goal_z"]])
+    assert u.progress["distance"] == pytest.approx(np.linalg.norm(goal - s[:3]), rel=1e-12)
+    u.progress["distance"] = -1.0  # a copy: the env is unaffected
+    assert u.progress["distance"] > 0.0
+
+
 @pytest.mark.parametrize("env_id", IDS)
 def test_episode_metrics_at_truncation(env_id):
     env = auv_env.make(env_id, max_episode_steps=20)
