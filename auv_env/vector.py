@@ -127,6 +127,12 @@ class AUVVectorEnv(VectorEnv):
         return [dict(ep.ref) for ep in self._episodes]
 
     @property
+    def progress(self) -> dict[str, np.ndarray]:
+        """The task's progress in each sub-environment, from the true states: ``(N,)`` arrays by name (copies)."""
+        self._require_reset()
+        return {k: np.array(np.broadcast_to(v, (self.num_envs,))) for k, v in self._sim.progress.items()}
+
+    @property
     def navigation_estimate(self) -> np.ndarray:
         """Onboard navigation solutions, ``(N, 8)`` (the true states without ``navigation``), a copy."""
         self._require_reset()

@@ -93,3 +93,23 @@ def test_vector_state_and_reference_attributes():
     venv.reset(seed=0)
     assert venv.unwrapped.state.shape == (5, 8)
     assert len(venv.unwrapped.reference) == 5 and len(venv.unwrapped.coefficients) == 5
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_vector_progress_equals_single_envs(env_id):
+    venv = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point")
+    singles = [auv_env.make(env_id) for _ in range(3)]
+    venv.reset(seed=5)
+    for i, e in enumerate(singles):
+        e.reset(seed=5 + i)
+    actions = np.random.default_rng(1).uniform(-1, 1, (4, 3, 3))
+    for a in actions:
+        venv.step(a)
+        for e, a_i in zip(singles, a):
+            e.step(a_i)
+    progress = venv.unwrapped.progress
+    assert set(progress) == set(singles[0].unwrapped.progress)
+    assert bool(progress) == any(name in env_id for name in ("Waypoint", "PathFollowing"))  # the others carry none
+    for k, v in progress.items():
+        assert v.shape == (3,)
+        np.testing.assert_array_equal(v, [e.unwrapped.progress[k] for e in singles])
