@@ -30,7 +30,7 @@ def _study(tmp_path, runs):
     return path
 
 
-def test_one_step_misses_end_at_the_envs_rms_distance(tmp_path, capsys):
+def test_one_step_misses_time_out_at_the_envs_rms_distance(tmp_path, capsys):
     run = make_run_folder(tmp_path / "ppo")
     study = _study(tmp_path, {"ppo-a": run, "ppo-b": run, "ppo-c": run})
     assert _script().main(["--study", str(study), "--episodes", "3"]) == 0
@@ -43,9 +43,19 @@ def test_one_step_misses_end_at_the_envs_rms_distance(tmp_path, capsys):
     for kwargs, row in (({}, rows[0]), ({"loads": 0.3}, rows[1])):
         env = auv_env.make("auv_env/Waypoint-v1", max_episode_steps=1, **kwargs)
         reference = run_episodes(load_user_policy(str(run), env), env, 3, 7)["rows"]
-        assert row[2 if row[1] == "nominal" else 3] == "0%"
-        assert float(row[-2]) == np.round(np.median([r["rms_distance"] for r in reference]), 2)
-        assert 0.0 <= float(row[-1]) <= 1.0 or row[-1] == "nan"
+        cells = row[2:] if row[1] == "nominal" else row[3:]
+        assert cells[:4] == ["0%", "3", "of", "3"]  # all three ran out of time
+        assert float(cells[4]) == np.round(np.median([r["rms_distance"] for r in reference]), 2)
+        assert cells[5] == "nan"  # never within 3 m of the goal
+
+
+def test_summary_of_logged_episodes():
+    summarize = _script().summarize
+    episodes = [([5.0, 2.5, 0.9], [1.0, 0.4, 0.2]), ([6.0, 4.0, 2.0], [0.9, 0.5, 0.3]), ([7.0, 30.0], [1.0, 1.0])]
+    rows = [{"success": 1.0, "failed": 0.0}, {"success": 0.0, "failed": 0.0}, {"success": 0.0, "failed": 1.0}]
+    result = summarize(episodes, rows)
+    assert result == {"success": pytest.approx(1 / 3), "misses": 2, "timeouts": 1, "miss_distance": 16.0,
+                      "push": pytest.approx(0.3)}  # (0.4 + 0.2 + 0.3) / 3: the steps closer than 3 m
 
 
 def test_mistakes_are_one_line_with_status_2(tmp_path, capsys):
@@ -54,9 +64,11 @@ def test_mistakes_are_one_line_with_status_2(tmp_path, capsys):
     script = _script()
     assert script.main(["--study", str(study), "--controllers", "nope"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "nope not a learned Waypoint controller" in err and "ppo-a" in err
+    assert err.count("\n") == 1 and "nope: not a learned Waypoint controller" in err and "ppo-a" in err
     assert script.main(["--study", str(study), "--episodes", "0"]) == 2
     assert "--episodes must be at least 1" in capsys.readouterr().err
+    assert script.main(["--study", str(study), "--controllers", ","]) == 2
+    assert "none given" in capsys.readouterr().err
     assert script.main(["--study", str(study), "--gain", "nan"]) == 2
     assert "--gain must be a positive number" in capsys.readouterr().err
     assert script.main(["--study", str(tmp_path / "missing.yaml")]) == 2
@@ -64,7 +76,7 @@ def test_mistakes_are_one_line_with_status_2(tmp_path, capsys):
 
 
 def test_gain_scales_and_clips_the_command_the_env_gets():
-    log = _script()._GoalLog
+    log = _script().GoalLog
     for gain, expected in ((1.0, 0.6), (1.5, 0.9), (2.0, 1.0)):
         env = log(auv_env.make("auv_env/Waypoint-v1"), gain)
         env.reset(seed=0)
