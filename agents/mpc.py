@@ -396,17 +396,22 @@ class NMPC:
         packed = ca.vertcat(*[ca.vec(ca.densify(b)) for b in blocks.values()])
         self.hpipm_layout = (N, nx, nu, nd, bounded, offsets, start, self.D)  # another HpipmOcp on the same data
         self.hpipm = HpipmOcp(*self.hpipm_layout, self.config.solver_options)
-        library = self._compile(ca.Function("auv_mpc_ocp_data", [x0, X, U, P], [packed, merit]))
+        library = self._ocp_library = self._compile(ca.Function("auv_mpc_ocp_data", [x0, X, U, P], [packed, merit]))
         self._ocp_data, self.qp_data = self.qp_data, self._direct_data
         self._inputs = [np.zeros(nx), np.zeros((nx, N), order="F"), np.zeros((nu, N), order="F"),
                         np.zeros((self.np, N + 1), order="F")]
         self._merit_out, self._merit_only = np.zeros(1), np.zeros(1)
-        self._buffer_call = None if library is None else BufferCall(
-            library, "auv_mpc_ocp_data", self._inputs, [self.hpipm.data, self._merit_out])
+        self._bind_qp_data()
         if library is not None:  # the RTI's merit check on the same input buffers
             self._merit_call = BufferCall(library, "auv_mpc_merit", self._inputs, [self._merit_only])
             self.merit = self._direct_merit
         self.gn_step = self._direct_step
+
+    def _bind_qp_data(self) -> None:
+        """Point the compiled QP-data function at the current solver's data buffer."""
+        library = self._ocp_library
+        self._buffer_call = None if library is None else BufferCall(
+            library, "auv_mpc_ocp_data", self._inputs, [self.hpipm.data, self._merit_out])
 
     def _direct_merit(self, x0: np.ndarray, X: np.ndarray, U: np.ndarray, P: np.ndarray) -> float:
         """The l1 merit through the buffer call (the compiled ``auv_mpc_merit``)."""
@@ -429,6 +434,11 @@ class NMPC:
     def _direct_step(self, data: tuple, X: np.ndarray, U: np.ndarray, x0: np.ndarray, P: np.ndarray) -> tuple:
         """The step ``(dX, dU)`` of the QP whose data :meth:`_direct_data` left in the solver's buffer."""
         if not self.hpipm.solve():
+            # A failed solve can leave HPIPM's memory unusable: every later solve of the same workspace failed
+            # (StationKeeping at hard: one bad episode made the oracle NMPC fail on every following episode of
+            # the process). A new solver on the same layout costs about a millisecond, and only on a failure.
+            self.hpipm = HpipmOcp(*self.hpipm_layout, self.config.solver_options)
+            self._bind_qp_data()
             return np.full((self.nx, self.N), np.nan), np.full((self.nu, self.N), np.nan)
         return self.hpipm.dX.copy(), self.hpipm.dU.copy()
 

@@ -416,3 +416,26 @@ def test_horizon_one_compiles(tmp_path, monkeypatch):
     obs, _ = env.reset(seed=0)
     mpc.predict(obs, episode_start=np.array([True]))
     assert mpc.stats["failures"] == 0
+
+
+def test_a_failed_qp_leaves_the_next_solves_as_a_fresh_solver_would():
+    # StationKeeping at hard: after one failed HPIPM solve every later solve of the same workspace failed, so the
+    # oracle NMPC failed whole episodes after the first bad one. A QP with NaN data is such a failure.
+    def actions(poison: bool) -> list[np.ndarray]:
+        env = auv_env.make("auv_env/Waypoint-v1")
+        controller = MPCController(env)
+        nmpc = controller.nmpc
+        if poison:
+            nmpc.hpipm.data[:] = np.nan
+            dX, dU = nmpc._direct_step(None, None, None, None, None)
+            assert not np.isfinite(dU).any()
+        obs, _ = env.reset(seed=3)
+        out = []
+        for k in range(5):
+            a, _ = controller.predict(obs, episode_start=np.array([k == 0]), deterministic=True)
+            obs, *_ = env.step(a)
+            out.append(a)
+        assert controller.stats["failures"] == 0
+        return out
+
+    np.testing.assert_array_equal(actions(True), actions(False))
