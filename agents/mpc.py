@@ -1315,7 +1315,6 @@ class MPCController(Controller):
         forces = x_aug[8: 8 + self.nmpc.n_thr].tolist() if self.nmpc.lag else commanded
         return np.asarray(tm.wrench(FLOAT_OPS, tm.respond(FLOAT_OPS, forces, commanded)[0]), dtype=float)
 
-
     def _fallback_level(self) -> int:
         """The log level of a fallback: WARNING for the first (since ``stats`` were reset), DEBUG after it.
 
@@ -1327,6 +1326,7 @@ class MPCController(Controller):
             log.warning("MPC: a solve failed or was late; falling back (counted in controller.stats; later "
                         "fallbacks are logged at DEBUG)")
         return logging.WARNING if first else logging.DEBUG
+
     def wrench(self, index: int, view: PlantView) -> np.ndarray:
         """Solve the OCP from the current state; return the first planned wrench (or a fallback)."""
         nmpc, mem = self.nmpc, self._memory[index]
