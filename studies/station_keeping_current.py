@@ -11,8 +11,8 @@ controllers come from ``studies/train_rl_variants.py``), this runs the study's e
 the water comes from (truth: the plant's ``current_value``, for analysis only). Per controller it prints the success
 rate, the quartiles over the episodes of each episode's median angle over its second half (0 deg: nose into the
 current, 180 deg: stern into it, 90 deg: broadside), and the share of second-half steps with the flow within 45 deg
-of the body axis either way. Last, across the controllers, Spearman's rank correlation (scipy) between that share
-and the success rate.
+of the body axis either way. Last, across the controllers, Spearman's rank correlation (scipy) of the success rate
+with the median angle and with that share.
 """
 
 from __future__ import annotations
@@ -120,15 +120,18 @@ def main(argv: list[str] | None = None) -> int:
         result = results[task["controller"]["name"]] = summarize(env.episodes, rows)
         quartiles = " ".join(f"{result[k]:5.0f}" for k in ("q1", "median", "q3"))
         print(f"{task['controller']['name']:32s} {result['success']:6.0%}   {quartiles}{'':38s}{result['along']:6.0%}")
-    pairs = [(r["along"], r["success"]) for r in results.values() if np.isfinite(r["along"])]
-    x, y = np.array(pairs).T if pairs else (np.empty(0), np.empty(0))
-    if len(pairs) < 3 or np.ptp(x) == 0.0 or np.ptp(y) == 0.0:
-        print(f"Spearman rank correlation: undefined over {len(pairs)} controller(s) (3 needed, with differing "
-              "shares and success rates)")
+    usable = [r for r in results.values() if np.isfinite(r["along"])]
+    success = np.array([r["success"] for r in usable])
+    if len(usable) < 3 or np.ptp(success) == 0.0:
+        print(f"Spearman rank correlation: undefined over {len(usable)} controller(s) (3 needed, with differing "
+              "success rates)")
         return 0
-    rho = stats.spearmanr(x, y)
-    print(f"Spearman rank correlation, flow along the axis vs success, over {len(pairs)} controllers: "
-          f"{rho.statistic:.2f} (p = {rho.pvalue:.1g})")
+    parts = []
+    for key, label in (("median", "median angle to upstream"), ("along", "flow along the axis")):
+        values = np.array([r[key] for r in usable])
+        rho = stats.spearmanr(values, success) if np.ptp(values) > 0.0 else None
+        parts.append(f"{label} {rho.statistic:.2f} (p = {rho.pvalue:.1g})" if rho else f"{label} undefined")
+    print(f"Spearman rank correlation with success over {len(usable)} controllers: {'; '.join(parts)}")
     return 0
 
 
