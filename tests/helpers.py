@@ -1,6 +1,9 @@
-"""Small scripted controllers and rollout helpers shared by the environment tests."""
+"""Small scripted controllers, rollout helpers and a script loader shared by the tests."""
 
+import importlib.util
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -34,3 +37,12 @@ def rollout(env, policy, seed, max_steps=10_000):
         if terminated or truncated:
             return np.array(observations), np.array(rewards), terminated, truncated, info
     raise AssertionError("episode did not end")
+
+
+def load_script(path: Path):
+    """Import a script that is not in a package (``studies/``, ``benchmarks/``) as a module named after its file."""
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module

@@ -1,6 +1,5 @@
 """The MPC-vs-RL study files and their training script (studies/train_rl_variants.py)."""
 
-import importlib.util
 import json
 import os
 import shlex
@@ -16,6 +15,7 @@ import pytest
 import yaml
 
 from agents.study.spec import load_study, study_from_dict
+from tests.helpers import load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
@@ -25,11 +25,7 @@ MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-orac
 
 
 def _load_script():
-    spec = importlib.util.spec_from_file_location("train_rl_variants", STUDIES / "train_rl_variants.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
+    return load_script(STUDIES / "train_rl_variants.py")
 
 
 script = _load_script()

@@ -1,7 +1,6 @@
 """studies/station_keeping_current.py: the angle to the current against closed forms and a known current; mistakes are
 one line."""
 
-import importlib.util
 import math
 from pathlib import Path
 
@@ -11,15 +10,13 @@ import yaml
 
 import auv_env
 from agents.evaluate import make_controller, make_env, run_episodes
+from tests.helpers import load_script
 
 SCRIPT = Path(__file__).resolve().parents[1] / "studies" / "station_keeping_current.py"
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("station_keeping_current", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script(SCRIPT)
 
 
 @pytest.mark.parametrize(("psi", "north", "east", "expected"), [

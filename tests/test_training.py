@@ -8,6 +8,7 @@ import yaml
 import agents
 import auv_env
 from agents.training import ConfigError, load_config, load_policy, parse_overrides, train
+from tests.helpers import load_script
 from train import main as train_main
 
 IDS = list(auv_env.ENV_IDS)
@@ -298,12 +299,7 @@ def test_level_curriculum(tmp_path):
 
 
 def test_throughput_benchmark_runs_a_config():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("ppo_throughput", Path(__file__).parents[1] / "benchmarks" /
-                                                  "ppo_throughput.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+    bench = load_script(Path(__file__).parents[1] / "benchmarks" / "ppo_throughput.py")
     config = load_config("ppo", bench.ENV_ID, overrides={**TINY, "n_envs": 2, "env_kwargs": {"time_limit": 20}})
     result = bench.train_once(config, seed=0, timesteps=64, episodes=1)
     assert result["steps"] == 64 and result["fps"] > 0 and 0 <= result["success"] <= 1

@@ -1,6 +1,5 @@
 """studies/waypoint_loads.py: the recorded distance agrees with the env's own metric; mistakes are one line."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -9,16 +8,14 @@ import yaml
 
 import auv_env
 from agents.evaluate import load_user_policy, run_episodes
+from tests.helpers import load_script
 from tests.test_evaluate_cli import make_run_folder
 
 SCRIPT = Path(__file__).resolve().parents[1] / "studies" / "waypoint_loads.py"
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("waypoint_loads", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script(SCRIPT)
 
 
 def _study(tmp_path, runs):
