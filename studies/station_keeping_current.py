@@ -3,8 +3,8 @@
     python studies/station_keeping_current.py [--study studies/mpc_vs_rl_part11.yaml] [--scenario hard]
         [--episodes 20] [--controllers nmpc,ppo-moderate.StationKeeping.s1,...]
 
-The vehicle cannot push sideways, so in a current it holds station only with the flow along its body axis, where
-the surge thrusters can oppose it; broadside, the current's whole force acts on the unactuated sway. For every
+The vehicle cannot push sideways, so how it sits in a current decides what its thrusters can oppose: broadside,
+the current's whole force acts on the unactuated sway. For every
 controller of the study on its StationKeeping cell at ``--scenario`` (a level; the run folders of learned
 controllers come from ``studies/train_rl_variants.py``), this runs the study's episodes (seeds ``seed, seed + 1,
 ...``) through ``agents.evaluate.run_episodes`` and records each step the angle between the heading and the direction
@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     from scipy import stats
 
     from agents.evaluate import UsageError, run_episodes
-    from agents.study.runner import _build
+    from agents.study.runner import build_task
     from agents.study.spec import StudyError, load_study
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -106,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
         # every env and controller is built before the first episode, so a bad run folder stops the script at once
         runs = []
         for task in tasks:
-            env, controller = _build(task)
+            env, controller = build_task(task)
             runs.append((task, CurrentLog(env), controller))
     except (UsageError, StudyError) as exc:
         print(f"error: {exc}", file=sys.stderr)

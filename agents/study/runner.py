@@ -37,18 +37,22 @@ def _cache_key(task: dict[str, Any]) -> str:
                       sort_keys=True)
 
 
+def build_task(task: dict[str, Any]) -> tuple[Any, Any]:
+    """A new env and controller for a task (``task`` from :meth:`Study.tasks`), as the study's workers run it."""
+    env = make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"])
+    spec = task["controller"]
+    if spec["kind"] == "policy":
+        return env, load_user_policy(spec["path"], env)
+    return env, make_controller(spec["kind"], env, **spec["options"])
+
+
 def _build(task: dict[str, Any]) -> tuple[Any, Any]:
     """The env and controller of a task, built once per worker process and reused across episodes."""
     key = _cache_key(task)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
-    env = make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"])
-    spec = task["controller"]
-    if spec["kind"] == "policy":
-        controller = load_user_policy(spec["path"], env)
-    else:
-        controller = make_controller(spec["kind"], env, **spec["options"])
+    env, controller = build_task(task)
     _CACHE[key] = (env, controller)
     while len(_CACHE) > CACHE_SIZE:
         _, (old_env, _) = _CACHE.popitem(last=False)
