@@ -153,7 +153,28 @@ def _solver_counters(controller: Any) -> dict[str, Any] | None:
     return {"n_times": len(stats["solve_times"]), **counters}
 
 
-def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record: bool = False) -> dict[str, Any]:
+def make_vector_env(env_id: str, num_envs: int, env_kwargs: Mapping[str, Any] | None = None,
+                    max_episode_steps: int | None = None) -> Any:
+    """The task's native vector env (``num_envs`` sub-envs, as :func:`make_env` configures one), errors as one line."""
+    kwargs = dict(env_kwargs or {})
+    if max_episode_steps is not None:
+        kwargs["max_episode_steps"] = max_episode_steps
+    try:
+        return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    except gym.error.Error as exc:
+        raise UsageError(f"env {env_id!r}: {exc}") from None
+    except (ValueError, TypeError, KeyError, OSError) as exc:
+        raise UsageError(f"env {env_id!r} with {kwargs}: {exc}") from None
+
+
+def _episode_row(i: int, seed: int, total: float, steps: int, wall_time: float,
+                 metrics: Mapping[str, Any]) -> dict[str, Any]:
+    row = {"episode": i, "seed": seed, "return": total, "steps": steps, "wall_time": wall_time}
+    row.update({k: float(v) for k, v in metrics.items()})
+    return row
+
+
+def run_episodes(controller: Any, env: Any, episodes: int, seed: int, record: bool = False) -> dict[str, Any]:
     """Run ``episodes`` episodes on seeds ``seed, seed + 1, ...``; returns per-episode metrics (and a trajectory).
 
     Returns ``{"rows": [...], "trajectory": (T, 8) array of episode 0 if record, "episode_solve_times": [...]}``:
@@ -161,7 +182,15 @@ def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record
     controller with ``stats["solve_times"]`` (the MPC) also ``solve_count, solve_time_mean/median/p90/max`` (s) and the
     episode's increments of its integer counters (``solver_failures``, ``solver_late``, ...);
     ``episode_solve_times`` then holds each episode's raw solve times (one list per episode; empty otherwise).
+
+    ``env`` may also be the task's native vector env (:func:`make_vector_env`, N sub-envs) with a controller that
+    acts on ``(N, obs)`` batches (a trained policy): the episodes then run N at a time, sub-env ``j`` of a round
+    reset with the next seed, which reproduces a single env's episode on that seed (the vector env's contract) up to
+    the controller's batched float32 arithmetic. A round's ``wall_time`` is its wall time shared equally by the
+    episodes it keeps (the cost per episode).
     """
+    if isinstance(env.unwrapped, gym.vector.VectorEnv):
+        return _run_vector_episodes(controller, env, episodes, seed, record)
     rows, trajectory, episode_times = [], [], []
     for i in range(episodes):
         before = _solver_counters(controller)
@@ -178,9 +207,7 @@ def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record
             steps += 1
             if terminated or truncated:
                 break
-        row = {"episode": i, "seed": seed + i, "return": total, "steps": steps,
-               "wall_time": time.perf_counter() - start}
-        row.update({k: float(v) for k, v in info["episode_metrics"].items()})
+        row = _episode_row(i, seed + i, total, steps, time.perf_counter() - start, info["episode_metrics"])
         if before is not None:
             after = _solver_counters(controller)
             times = np.asarray(controller.stats["solve_times"][before["n_times"]:], dtype=float)
@@ -192,6 +219,39 @@ def run_episodes(controller: Any, env: gym.Env, episodes: int, seed: int, record
             row.update({f"solver_{k}": int(after[k] - before.get(k, 0)) for k in after if k != "n_times"})
         rows.append(row)
     return {"rows": rows, "trajectory": np.array(trajectory), "episode_solve_times": episode_times}
+
+
+def _run_vector_episodes(controller: Any, venv: Any, episodes: int, seed: int, record: bool) -> dict[str, Any]:
+    """:func:`run_episodes` on a native vector env: rounds of N episodes, each sub-env's first episode kept."""
+    if _solver_counters(controller) is not None:
+        raise UsageError("a vector env runs controllers that act on observation batches (trained policies); "
+                         "run the MPC on a single env")
+    n = venv.num_envs
+    rows, trajectory = [], []
+    for first in range(0, episodes, n):
+        obs, _ = venv.reset(seed=[seed + first + j for j in range(n)])
+        totals, steps = np.zeros(n), np.zeros(n, dtype=int)
+        live, metrics = np.ones(n, dtype=bool), [None] * n
+        starts = np.ones(n, dtype=bool)
+        start = time.perf_counter()
+        while live.any():  # a sub-env's later episodes (autoreset) are not kept
+            action, _ = controller.predict(obs, episode_start=starts, deterministic=True)
+            starts = np.zeros(n, dtype=bool)
+            if record and first == 0 and live[0]:
+                trajectory.append(np.array(venv.unwrapped.state[0]))
+            obs, reward, terminated, truncated, info = venv.step(action)
+            totals[live] += reward[live]
+            steps[live] += 1
+            ended = (terminated | truncated) & live
+            for j in np.flatnonzero(ended):
+                metrics[j] = {k: v[j] for k, v in info["episode_metrics"].items()}
+            live &= ~ended
+        kept = min(n, episodes - first)
+        wall_time = (time.perf_counter() - start) / kept
+        for j in range(kept):
+            rows.append(_episode_row(first + j, seed + first + j, float(totals[j]), int(steps[j]), wall_time,
+                                     metrics[j]))
+    return {"rows": rows, "trajectory": np.array(trajectory), "episode_solve_times": []}
 
 
 def summarize(rows: list[dict[str, Any]]) -> dict[str, tuple[float, float]]:

@@ -394,6 +394,83 @@ def test_controllers_are_built_once_per_worker():
     assert first["row"]["seed"] == task["seed"] and second["row"]["seed"] == task["seed"] + 1
 
 
+@pytest.fixture(scope="module")
+def batched_spec(tmp_path_factory):
+    """A policy and the PID on two levels, 5 episodes a cell: chunks of 3 episodes split each policy cell 3 + 2."""
+    run = make_run_folder(tmp_path_factory.mktemp("batched") / "ppo")
+    return {"name": "batched", "episodes": 5, "seed": 3, "max_episode_steps": 40, "envs": ["auv_env/Waypoint-v1"],
+            "controllers": ["pid", {"name": "ppo", "path": str(run)}], "scenarios": ["nominal", "hard"],
+            "batch_episodes": 3}
+
+
+def _by_key(rows):
+    return {(r["controller"], r["scenario"], r["episode"]): r for r in rows}
+
+
+@pytest.mark.slow  # ~10 s: imports SB3/torch, runs the study twice
+def test_batched_policy_episodes_equal_one_env_per_episode(batched_spec, tmp_path):
+    batched = study_from_dict(batched_spec)
+    single = study_from_dict(dict(batched_spec, batch_episodes=1))
+    assert batched.hash != single.hash  # batched float32 inference is another computation
+    run_study(batched, tmp_path / "batched", workers=2, progress=False, log=lambda _: None)
+    run_study(single, tmp_path / "single", workers=1, progress=False, log=lambda _: None)
+    got, ref = _by_key(_rows(tmp_path / "batched")), _by_key(_rows(tmp_path / "single"))
+    assert got.keys() == ref.keys() and len(got) == 2 * 2 * 5
+    for key, row in ref.items():
+        assert got[key]["seed"] == row["seed"] == 3 + key[2] and got[key]["steps"] == row["steps"], key
+        for name, value in row.items():
+            if name in TIMING or name in ("id", "worker") or not isinstance(value, float):
+                continue
+            if key[0] == "pid":  # one env per episode in both studies: identical
+                assert got[key][name] == pytest.approx(value, rel=0, abs=0, nan_ok=True), (key, name)
+            else:  # the same plant and seed; the policy's batched float32 forward pass differs in the last bits
+                assert got[key][name] == pytest.approx(value, rel=1e-6, abs=1e-9, nan_ok=True), (key, name)
+
+
+def test_work_units_chunk_policy_cells_and_rerun_a_partial_chunk_whole(batched_spec):
+    from agents.study.runner import work_units
+
+    tasks = study_from_dict(batched_spec).tasks()
+    units = work_units(tasks, set(), 3)
+    sizes = [(u[0]["controller"]["name"], [t["episode"] for t in u]) for u in units]
+    assert sizes == [*[("pid", [i]) for i in range(5)], ("ppo", [0, 1, 2]), ("ppo", [3, 4])] * 2
+    policy = [t for t in tasks if t["controller"]["name"] == "ppo"]
+    done = {tuple(t["key"]) for t in policy[:4]} | {tuple(tasks[0]["key"])}  # ppo nominal 0-3 and pid nominal 0
+    rerun = [[t["episode"] for t in u] for u in work_units(tasks, done, 3) if u[0]["controller"]["name"] == "ppo"]
+    assert rerun == [[3, 4], [0, 1, 2], [3, 4]]  # nominal's chunk 0 is stored; its chunk 1 reruns whole
+    assert len(work_units(tasks, done, 1)) == len(tasks) - len(done)
+    assert work_units(tasks, {tuple(t["key"]) for t in tasks}, 3) == []
+
+
+@pytest.mark.slow  # ~10 s: imports SB3/torch, runs the study twice
+def test_a_resumed_batched_study_equals_an_uninterrupted_one_exactly(batched_spec, tmp_path):
+    study = study_from_dict(batched_spec)
+    run_study(study, tmp_path / "full", workers=1, progress=False, log=lambda _: None)
+    run_study(study, tmp_path / "cut", workers=1, progress=False, log=lambda _: None)
+    with sqlite3.connect(tmp_path / "cut" / "results.sqlite") as conn:  # as if killed inside chunks
+        conn.execute("DELETE FROM episodes WHERE (controller = 'ppo' AND episode IN (1, 4)) OR episode = 2")
+    left = len(_rows(tmp_path / "cut"))
+    counts = run_study(study, tmp_path / "cut", resume=True, workers=2, progress=False, log=lambda _: None)
+    assert counts["stored_before"] == left and counts["ran"] == 20 - left
+    assert _comparable(_rows(tmp_path / "cut")) == _comparable(_rows(tmp_path / "full"))
+
+
+def test_batch_episodes_keeps_the_published_hash_and_is_validated():
+    # the hash of SMALL before batch_episodes existed: the committed study folders must still resume
+    assert study_from_dict(SMALL).hash == study_from_dict(dict(SMALL, batch_episodes=1)).hash == "b2f4930ae468a1b9"
+    for bad in (0, -2, 2.5, "4", True):
+        with pytest.raises(StudyError, match="batch_episodes"):
+            study_from_dict(dict(SMALL, batch_episodes=bad))
+
+
+def test_a_vector_env_refuses_the_mpc():
+    from agents.evaluate import UsageError, make_vector_env
+
+    venv = make_vector_env("auv_env/Waypoint-v1", 2, max_episode_steps=5)
+    with pytest.raises(UsageError, match="run the MPC on a single env"):
+        run_episodes(make_controller("mpc", venv.unwrapped._template, horizon=5, jit=False), venv, 2, 0)
+
+
 def test_a_copied_study_folder_resumes_from_another_checkout(tmp_path):
     """The hash uses policy paths relative to the study file, so a committed study resumes in a fresh clone."""
     import shutil

@@ -6,7 +6,8 @@
     python -m agents.study report DIR        # DIR/report.md, DIR/figures/*.png, DIR/episodes.csv
 
 The study file's schema is in :mod:`agents.study.spec`, the store's tables in :mod:`agents.study.store`, the
-report's statistics in :mod:`agents.study.report`. Every episode is scored by :func:`agents.evaluate.run_episodes`.
+report's statistics in :mod:`agents.study.report`. Every episode is scored by :func:`agents.evaluate.run_episodes`
+(a trained policy's episodes in chunks through the task's native vector env when the study sets ``batch_episodes``).
 """
 
 from agents.study.runner import run_study

@@ -1,9 +1,12 @@
 """Running a study: episodes in parallel (a local process pool or Ray), results into the store as they arrive.
 
-Each task is one episode: the worker builds (once per worker process, cached by controller spec + env config) the
-env and the controller, calls :func:`agents.evaluate.run_episodes` for the one seed, and returns the row. Only the
-main process writes the store, one committed row per episode, so a kill at any moment loses at most the episodes in
-flight, and ``--resume`` runs exactly the episodes that are not stored.
+Each task is one episode; a worker runs a *unit*: one episode, or, for a trained policy in a study with
+``batch_episodes`` > 1, a fixed chunk of a cell's episodes together through the task's native vector env (the
+policy acts on the batch: one forward pass for all of them). The worker builds (once per worker process, cached by
+controller spec + env config + batch size) the env and the controller, calls :func:`agents.evaluate.run_episodes`
+for the unit's seeds, and returns the rows. Only the main process writes the store, one committed row per episode,
+so a kill at any moment loses at most the units in flight, and ``--resume`` runs exactly the episodes that are not
+stored (a chunk with any missing episode reruns whole, so that its batch, and its arithmetic, are the same).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.evaluate import UsageError, load_user_policy, make_controller, make_env, run_episodes
+from agents.evaluate import UsageError, load_user_policy, make_controller, make_env, make_vector_env, run_episodes
 from agents.study.spec import SCHEMA_VERSION, Study, StudyError
 from agents.study.store import DB_NAME, Store, check_study_db
 
@@ -32,27 +35,35 @@ CACHE_SIZE = 32  # (env, controller) pairs kept per worker; a study cycles throu
 _CACHE: collections.OrderedDict[str, tuple[Any, Any]] = collections.OrderedDict()
 
 
-def _cache_key(task: dict[str, Any]) -> str:
-    return json.dumps([task["controller"], task["env_id"], task["env_kwargs"], task["max_episode_steps"]],
+def _cache_key(task: dict[str, Any], num_envs: int = 1) -> str:
+    return json.dumps([task["controller"], task["env_id"], task["env_kwargs"], task["max_episode_steps"], num_envs],
                       sort_keys=True)
 
 
-def build_task(task: dict[str, Any]) -> tuple[Any, Any]:
-    """A new env and controller for a task (``task`` from :meth:`Study.tasks`), as the study's workers run it."""
-    env = make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"])
+def build_task(task: dict[str, Any], num_envs: int = 1) -> tuple[Any, Any]:
+    """A new env and controller for a task (``task`` from :meth:`Study.tasks`), as the study's workers run it.
+
+    ``num_envs`` > 1 (trained policies only): the task's native vector env with that many sub-envs.
+    """
     spec = task["controller"]
+    if num_envs > 1:
+        if spec["kind"] != "policy":
+            raise UsageError(f"controller {spec['name']!r}: only trained policies run batched episodes")
+        env = make_vector_env(task["env_id"], num_envs, task["env_kwargs"], task["max_episode_steps"])
+    else:
+        env = make_env(task["env_id"], task["env_kwargs"], task["max_episode_steps"])
     if spec["kind"] == "policy":
         return env, load_user_policy(spec["path"], env)
     return env, make_controller(spec["kind"], env, **spec["options"])
 
 
-def _build(task: dict[str, Any]) -> tuple[Any, Any]:
-    """The env and controller of a task, built once per worker process and reused across episodes."""
-    key = _cache_key(task)
+def _build(task: dict[str, Any], num_envs: int = 1) -> tuple[Any, Any]:
+    """The env and controller of a unit, built once per worker process and reused across episodes."""
+    key = _cache_key(task, num_envs)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
-    env, controller = build_task(task)
+    env, controller = build_task(task, num_envs)
     _CACHE[key] = (env, controller)
     while len(_CACHE) > CACHE_SIZE:
         _, (old_env, _) = _CACHE.popitem(last=False)
@@ -60,16 +71,54 @@ def _build(task: dict[str, Any]) -> tuple[Any, Any]:
     return env, controller
 
 
+def run_unit(unit: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Run a unit of tasks (consecutive episodes of one cell, from :func:`work_units`); one result per task.
+
+    A result holds the task's key, its row and the MPC's solve times.
+    """
+    first = unit[0]
+    env, controller = _build(first, len(unit))
+    result = run_episodes(controller, env, len(unit), first["seed"])
+    dt = float(env.unwrapped.simulation.dt)
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    out = []
+    for i, (task, row) in enumerate(zip(unit, result["rows"])):
+        row["episode"] = task["episode"]
+        row["dt"] = dt
+        solve_times = result["episode_solve_times"][i] if result["episode_solve_times"] else None
+        out.append({"key": task["key"], "env_id": task["env_id"], "row": row, "solve_times": solve_times,
+                    "worker": worker})
+    return out
+
+
 def run_task(task: dict[str, Any]) -> dict[str, Any]:
     """Run one episode (``task`` from :meth:`Study.tasks`); returns the key, the row and the solve times."""
-    env, controller = _build(task)
-    result = run_episodes(controller, env, 1, task["seed"])
-    row = result["rows"][0]
-    row["episode"] = task["episode"]
-    row["dt"] = float(env.unwrapped.simulation.dt)
-    solve_times = result["episode_solve_times"][0] if result["episode_solve_times"] else None
-    return {"key": task["key"], "env_id": task["env_id"], "row": row, "solve_times": solve_times,
-            "worker": f"{socket.gethostname()}:{os.getpid()}"}
+    return run_unit([task])[0]
+
+
+def work_units(tasks: list[dict[str, Any]], done: set[tuple[Any, ...]], batch_episodes: int = 1) \
+        -> list[list[dict[str, Any]]]:
+    """The units to run for the episodes not in ``done``: one task each, or a policy cell's chunk.
+
+    A trained policy's cell splits into fixed chunks of ``batch_episodes`` episodes (episode ``i`` in chunk
+    ``i // batch_episodes``, whatever is stored), and a chunk with any missing episode runs whole: a resumed study
+    batches every episode exactly as an uninterrupted one (the caller skips the rows already stored).
+    """
+    units: list[list[dict[str, Any]]] = []
+    chunks: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
+    for task in tasks:
+        if batch_episodes > 1 and task["controller"]["kind"] == "policy":
+            chunk_key = (*task["key"][:5], task["episode"] // batch_episodes)
+            if chunk_key not in chunks:
+                chunks[chunk_key] = []
+                units.append(chunks[chunk_key])
+            chunks[chunk_key].append(task)
+        elif tuple(task["key"]) not in done:
+            units.append([task])
+    for unit in units:  # a cell's episodes are consecutive seeds (run_episodes seeds a unit from its first)
+        if any(t["seed"] != unit[0]["seed"] + j for j, t in enumerate(unit)):
+            raise AssertionError(f"unit {unit[0]['key']} does not hold consecutive seeds")
+    return [u for u in units if any(tuple(t["key"]) not in done for t in u)]
 
 
 # -- preflight ------------------------------------------------------------------------------------------------
@@ -138,34 +187,36 @@ def _watch_parent(parent: int) -> None:
     threading.Thread(target=watch, daemon=True, name="parent-watch").start()
 
 
-def _local_results(tasks: list[dict[str, Any]], workers: int) -> Iterator[dict[str, Any]]:
-    """Results as they finish on a spawned process pool, at most 2 x workers tasks in flight (1: in-process)."""
+def _local_results(units: list[list[dict[str, Any]]], workers: int) -> Iterator[dict[str, Any]]:
+    """Results as they finish on a spawned process pool, at most 2 x workers units in flight (1: in-process)."""
     if workers == 1:
-        yield from map(run_task, tasks)
+        for unit in units:
+            yield from run_unit(unit)
         return
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_watch_parent,
                              initargs=(os.getpid(),)) as pool:
-        pending = iter(tasks)
+        pending = iter(units)
         running = set()
         try:
-            for task in pending:
-                running.add(pool.submit(run_task, task))
+            for unit in pending:
+                running.add(pool.submit(run_unit, unit))
                 if len(running) >= 2 * workers:
                     break
             while running:
                 done, running = wait(running, return_when=FIRST_COMPLETED)
                 for future in done:
-                    yield future.result()
-                    task = next(pending, None)
-                    if task is not None:
-                        running.add(pool.submit(run_task, task))
+                    yield from future.result()
+                    unit = next(pending, None)
+                    if unit is not None:
+                        running.add(pool.submit(run_unit, unit))
         finally:
             for future in running:
                 future.cancel()
 
 
-def _ray_results(tasks: list[dict[str, Any]], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
-    """The same tasks as Ray remote functions (``ray.init()`` locally, or the cluster at ``address``)."""
+def _ray_results(units: list[list[dict[str, Any]]], workers: int, address: str | None) \
+        -> Iterator[dict[str, Any]]:
+    """The same units as Ray remote functions (``ray.init()`` locally, or the cluster at ``address``)."""
     try:
         import ray
     except ImportError:
@@ -176,18 +227,18 @@ def _ray_results(tasks: list[dict[str, Any]], workers: int, address: str | None)
             ray.init(address=address, log_to_driver=False)
         else:
             ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-    remote = ray.remote(num_cpus=1)(run_task)
+    remote = ray.remote(num_cpus=1)(run_unit)
     limit = 2 * max(workers, int(ray.cluster_resources().get("CPU", workers)))
     try:
-        pending = iter(tasks)
-        running = [remote.remote(t) for _, t in zip(range(limit), pending)]
+        pending = iter(units)
+        running = [remote.remote(u) for _, u in zip(range(limit), pending)]
         while running:
             done, running = ray.wait(running, num_returns=1)
             for ref in done:
-                yield ray.get(ref)
-                task = next(pending, None)
-                if task is not None:
-                    running.append(remote.remote(task))
+                yield from ray.get(ref)
+                unit = next(pending, None)
+                if unit is not None:
+                    running.append(remote.remote(unit))
     finally:
         if started:
             ray.shutdown()
@@ -239,13 +290,16 @@ def run_study(study: Study, out: str | Path, backend: str = "local", workers: in
         store.close()
         return counts
     remaining = collections.Counter(tuple(t["key"][:5]) for t in todo)
+    units = work_units(tasks, done, study.batch_episodes)
     start = time.perf_counter()
-    results = _ray_results(todo, workers, ray_address) if backend == "ray" else _local_results(todo, workers)
+    results = _ray_results(units, workers, ray_address) if backend == "ray" else _local_results(units, workers)
     bar = tqdm(total=len(tasks), initial=counts["stored_before"], unit="ep", disable=not progress,
                desc=study.name, dynamic_ncols=True, smoothing=0.05)
     try:
         for result in results:
             key = tuple(result["key"])
+            if key in done:  # a rerun chunk's episode that was stored before
+                continue
             store.add(key, result["env_id"], result["row"], result["solve_times"], result["worker"])
             counts["ran"] += 1
             bar.update(1)

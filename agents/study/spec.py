@@ -8,6 +8,8 @@ A study file is YAML (every key but ``controllers`` and ``envs`` optional)::
     max_episode_steps: 300            # optional cap for every env (an env entry may override it)
     env_kwargs: {current: none}       # optional env keywords for every env
     deadline: 0.2                     # MPC solve-time deadline (s) for the report; default: the env's dt
+    batch_episodes: 25                # a trained policy's episodes run this many at a time through the
+                                      # task's native vector env (default 1: one env per episode)
     controllers:                      # each: a string (mpc, pid, a run folder or model zip) or a mapping
       - pid
       - {name: nmpc, type: mpc, options: {horizon: 20, offset_free: true}}   # options -> MPCController
@@ -59,8 +61,8 @@ import yaml
 from agents.evaluate import UsageError, check_policy_path, policy_environment, set_env_path
 
 SCHEMA_VERSION = 1
-TOP_KEYS = ("name", "description", "episodes", "seed", "max_episode_steps", "env_kwargs", "deadline", "controllers",
-            "envs", "scenarios", "sweeps", "compare", "oracle")
+TOP_KEYS = ("name", "description", "episodes", "seed", "max_episode_steps", "env_kwargs", "deadline", "batch_episodes",
+            "controllers", "envs", "scenarios", "sweeps", "compare", "oracle")
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+=@-]*$")
 PATH_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
@@ -157,6 +159,10 @@ class Study:
     oracle: str | None = None
     deadline: float | None = None
     description: str = ""
+    #: A policy cell's episodes run in fixed chunks (episodes ``k*b .. k*b+b-1``) of this many through the task's
+    #: native vector env; 1 = one env per episode. Batched float32 inference differs from one-row inference in the
+    #: last bits, so the chunking is part of the study's identity (and a resumed chunk reruns whole).
+    batch_episodes: int = 1
     #: The folder relative policy paths were resolved against (the study file's); not part of the study's identity.
     base: str = field(default="", compare=False)
 
@@ -164,6 +170,8 @@ class Study:
         """Plain data with every default filled in (what the store keeps; policy paths absolute)."""
         data = dataclasses.asdict(self)
         del data["base"]
+        if data["batch_episodes"] == 1:  # the default before the key existed: the published studies keep their hash
+            del data["batch_episodes"]
         data["schema_version"] = SCHEMA_VERSION
         return json.loads(canonical_json(data))
 
@@ -457,6 +465,7 @@ def _study(data: Any, base: Path) -> Study:
     if deadline is not None and (isinstance(deadline, bool) or not isinstance(deadline, (int, float))
                                  or not math.isfinite(deadline) or deadline <= 0):
         raise StudyError(f"deadline: expected a positive number of seconds, got {deadline!r}")
+    batch_episodes = _int(data.get("batch_episodes", 1), "batch_episodes", 1)
     for key in ("controllers", "envs"):
         if not isinstance(data[key], list) or not data[key]:
             raise StudyError(f"{key}: expected a non-empty list, got {data[key]!r}")
@@ -502,7 +511,7 @@ def _study(data: Any, base: Path) -> Study:
     return Study(name=name, episodes=episodes, seed=seed, controllers=controllers, envs=envs, scenarios=scenarios,
                  sweeps=sweeps, compare=tuple(compare), oracle=oracle,
                  deadline=None if deadline is None else float(deadline), description=description,
-                 base=os.path.abspath(base))
+                 batch_episodes=batch_episodes, base=os.path.abspath(base))
 
 
 def load_study(path: str | Path) -> Study:
