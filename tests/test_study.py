@@ -515,3 +515,20 @@ def test_controller_styles_group_training_seeds():
     assert labels.count("_nolegend_") == 12 and "ppo-moderate (5 runs)" in labels
     many = controller_styles([f"c{i}" for i in range(14)])  # beyond tab10: still distinct
     assert len({c for c, _ in many.values()}) == 14
+
+
+@pytest.mark.slow  # ~5 s: imports SB3/torch
+def test_policy_batching_benchmark_reports_both_sides_and_their_agreement(tmp_path, capsys):
+    from pathlib import Path
+
+    from tests.helpers import load_script
+
+    bench = load_script(Path(__file__).resolve().parents[1] / "benchmarks" / "policy_batching.py")
+    run = make_run_folder(tmp_path / "ppo")
+    assert bench.main([str(run), "--batch", "3", "--trials", "1", "--clock", "cpu"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["env_id"] == "auv_env/Waypoint-v1" and result["batch"] == 3
+    assert set(result["episodes_per_s"]) == {"single", "batched"} and result["speedup"] > 0
+    assert result["max_relative_return_difference"] < 1e-6
+    assert bench.main([str(tmp_path / "nowhere")]) == 2
+    assert capsys.readouterr().err.startswith("error: ")
