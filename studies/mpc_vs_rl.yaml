@@ -16,7 +16,8 @@
 # Policy paths are relative to this file's folder: ../runs/mpc_vs_rl = runs/mpc_vs_rl under the repository.
 # Size: 4 tasks x (4 levels + 19 sweep values) x 100 episodes = 9,200 episodes per model-based controller and
 # 2,300 per policy, 312,800 in all; roughly 40-110 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
-# 2/3 of it), so run it in parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
+# 2/3 of it; the policies' episodes run 25 at a time through the native vector env, batch_episodes), so run it in
+# parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
 name: mpc_vs_rl
 description: >-
   NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and six RL variants (PPO nominal,
@@ -25,6 +26,7 @@ description: >-
   coefficient mismatch, unknown load and navigation noise. Episode i of every cell uses seed i.
 episodes: 100
 seed: 0
+batch_episodes: 25
 controllers:
   # model-based (default horizon N = 20, rti)
   - {name: nmpc, type: mpc}

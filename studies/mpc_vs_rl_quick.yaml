@@ -8,6 +8,7 @@ name: mpc_vs_rl_quick
 description: CI-sized structure check of the MPC-vs-RL study (numbers are not meaningful).
 episodes: 2
 seed: 0
+batch_episodes: 2                 # as the full study batches its policies' episodes
 max_episode_steps: 60
 controllers:
   - {name: nmpc, type: mpc, options: {horizon: 10}}

@@ -100,6 +100,7 @@ def test_quick_study_has_the_full_structure_at_ci_size():
     assert set(quick["scenarios"]) < set(full["scenarios"]) and {e.name for e in study.envs} == {
         "StationKeeping-v2", "PathFollowing-v1"}
     assert study.oracle == "nmpc-oracle" and len(study.tasks()) <= 200
+    assert quick["batch_episodes"] > 1 and full["batch_episodes"] > 1  # the policies' batched path runs in CI
 
 
 def _run_script(args, capsys):
