@@ -532,3 +532,20 @@ def test_policy_batching_benchmark_reports_both_sides_and_their_agreement(tmp_pa
     assert result["max_relative_return_difference"] < 1e-6
     assert bench.main([str(tmp_path / "nowhere")]) == 2
     assert capsys.readouterr().err.startswith("error: ")
+
+
+@pytest.mark.slow  # ~5 s: imports SB3/torch
+def test_run_episodes_on_a_vector_env_equals_single_envs_with_a_ragged_last_round(batched_spec):
+    from agents.evaluate import load_user_policy, make_env, make_vector_env
+
+    path = batched_spec["controllers"][1]["path"]
+    env = make_env("auv_env/Waypoint-v1", {"scenario": "hard"}, 30)
+    venv = make_vector_env("auv_env/Waypoint-v1", 2, {"scenario": "hard"}, 30)
+    single = run_episodes(load_user_policy(path, env), env, 3, 7, record=True)
+    batched = run_episodes(load_user_policy(path, venv), venv, 3, 7, record=True)
+    assert [r["seed"] for r in batched["rows"]] == [7, 8, 9] and [r["episode"] for r in batched["rows"]] == [0, 1, 2]
+    for got, ref in zip(batched["rows"], single["rows"]):
+        assert got["steps"] == ref["steps"] and got["success"] == ref["success"]
+        assert got["return"] == pytest.approx(ref["return"], rel=1e-6)
+    assert batched["trajectory"].shape == single["trajectory"].shape
+    np.testing.assert_allclose(batched["trajectory"], single["trajectory"], rtol=1e-6, atol=1e-8)
