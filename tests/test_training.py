@@ -240,6 +240,28 @@ def test_recurrent_ppo_carries_and_resets_its_state(tmp_path):
     assert [r["seed"] for r in rows] == [0, 1]
 
 
+@pytest.mark.parametrize("algo, memory", [("recurrent_ppo", {"policy_kwargs": {"net_arch": [16],
+                                                                               "lstm_hidden_size": 8}}),
+                                          ("ppo", {"frame_stack": 3})])
+def test_a_policy_with_memory_scores_the_same_batched_as_one_env_per_episode(tmp_path, algo, memory):
+    # the study's batched path: one memory slot per sub-env, cleared at each round's start; the second round is
+    # ragged (5 episodes on 3 sub-envs) and starts from the first round's memory, so a slot not cleared would show
+    from agents.evaluate import make_vector_env, run_episodes
+
+    kwargs = {"time_limit": 30}
+    folder = train(algo, "auv_env/Waypoint-v1", overrides={**TINY, **memory}, timesteps=64, n_envs=2, seed=3,
+                   run_dir=str(tmp_path / algo), baselines=(), eval_episodes=1, progress_bar=False,
+                   env_overrides=kwargs)
+    policy = load_policy(folder)
+    assert policy.recurrent == (algo == "recurrent_ppo") and policy.frame_stack == memory.get("frame_stack", 1)
+    single = run_episodes(policy, auv_env.make("auv_env/Waypoint-v1", **kwargs), 5, 7)["rows"]
+    batched = run_episodes(policy, make_vector_env("auv_env/Waypoint-v1", 3, kwargs, None), 5, 7)["rows"]
+    assert [r["seed"] for r in batched] == [r["seed"] for r in single] == list(range(7, 12))
+    for got, ref in zip(batched, single, strict=True):
+        assert got["steps"] == ref["steps"]
+        assert got["return"] == pytest.approx(ref["return"], rel=1e-5, abs=1e-6)
+
+
 # -- scenarios and curricula ----------------------------------------------------------------------------------
 def _scenario_supported():
     import inspect
