@@ -86,6 +86,42 @@ def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
     assert len(cells) == 4 * (4 + sum(len(s.values) for s in study.sweeps)) * (4 + 30)
 
 
+PARTS = sorted(p.stem for p in STUDIES.glob("mpc_vs_rl_*.yaml") if p.stem != "mpc_vs_rl_quick")
+PUBLISHED = [name for name in PARTS if (STUDIES / "results" / name / "results.sqlite").exists()]
+
+
+@pytest.fixture(scope="module")
+def stubbed_studies(tmp_path_factory):
+    """The study files beside stub run folders of every policy they name (the models are not committed)."""
+    root = tmp_path_factory.mktemp("parts")
+    (root / "studies").mkdir()
+    for name in PARTS:
+        shutil.copy(STUDIES / f"{name}.yaml", root / "studies")
+    _stub_runs(root / "runs" / "mpc_vs_rl")
+    return root / "studies"
+
+
+def test_every_part_file_validates(stubbed_studies):
+    assert {"mpc_vs_rl_part14", "mpc_vs_rl_part15"} <= set(PARTS) and len(PUBLISHED) >= 14
+    for name in PARTS:
+        study = load_study(stubbed_studies / f"{name}.yaml")
+        assert study.name == name and study.episodes in (20, 100), name
+
+
+@pytest.mark.parametrize("name", PUBLISHED)
+def test_a_published_part_is_its_study_file_complete(stubbed_studies, name):
+    # the committed database was produced by the committed file (same hash: `--resume` continues it, and the
+    # README's commands reproduce it) and holds every episode the file asks for
+    import sqlite3
+
+    study = load_study(stubbed_studies / f"{name}.yaml")
+    with sqlite3.connect(f"file:{STUDIES / 'results' / name / 'results.sqlite'}?mode=ro", uri=True) as conn:
+        meta = dict(conn.execute("SELECT key, value FROM study"))
+        keys = set(conn.execute("SELECT controller, env, scenario, stressor, value, episode FROM episodes"))
+    assert meta["hash"] == study.hash and meta["name"] == name
+    assert keys == {tuple(t["key"]) for t in study.tasks()}
+
+
 def test_full_study_names_the_missing_run_folder():
     with pytest.raises(ValueError, match=r"controllers\[4\]\.path.*ppo_nominal/Waypoint-v1/seed0"):
         study_from_dict(yaml.safe_load((STUDIES / "mpc_vs_rl.yaml").read_text()), "mpc_vs_rl.yaml",
