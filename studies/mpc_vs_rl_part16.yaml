@@ -2,7 +2,7 @@
 # one-stressor sweeps from `nominal` that part 12 did not repeat - a 0.2 m/s current, coefficient mismatch k = 2 and 3
 # (where part 5, at 20 episodes, found the one place +/-20 % randomisation helped), unknown loads of 15 and 30 % -,
 # with part 12's controllers and policies; 19 controllers x 5 cells x 100 episodes = 9,500 episodes. Its `nominal`
-# and current cells are part 12's (the same seeds).
+# level and the 0.4 / 0.6 m/s currents are part 12's cells, on the same episode seeds.
 #
 #   python studies/train_rl_variants.py --variants ppo_nominal,ppo_rand,ppo_moderate --envs PathFollowing \
 #       --timesteps 600000                                  # part 12's policies
