@@ -1,7 +1,7 @@
-# The MPC-vs-RL robustness study (issue 12): model-based controllers and six RL variants x 5 training seeds on
+# The MPC-vs-RL robustness study (issue 12): model-based controllers and seven RL variants x 5 training seeds on
 # all four tasks x the four scenario levels, plus one-stressor sweeps, 100 episodes per cell.
 #
-#   python studies/train_rl_variants.py --jobs 2           # first: the 120 run folders named below (resumable)
+#   python studies/train_rl_variants.py --jobs 2           # first: the 140 run folders named below (resumable)
 #   python -m agents.study studies/mpc_vs_rl.yaml --out runs/study_mpc_vs_rl --workers 2      # [--resume]
 #   python -m agents.study report runs/study_mpc_vs_rl    # report.md, figures/, episodes.csv
 #
@@ -15,14 +15,14 @@
 #   the training script writes); tests/test_mpc_vs_rl_study.py checks they agree.
 # Policy paths are relative to this file's folder: ../runs/mpc_vs_rl = runs/mpc_vs_rl under the repository.
 # Size: 4 tasks x (4 levels + 19 sweep values) x 100 episodes = 9,200 episodes per model-based controller and
-# 2,300 per policy, 312,800 in all; roughly 40-110 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
+# 2,300 per policy, 358,800 in all; roughly 40-110 CPU-hours (recurrent-PPO policies, ~12 ms per step, are about
 # 2/3 of it; the policies' episodes run 25 at a time through the native vector env, batch_episodes), so run it in
 # parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
 name: mpc_vs_rl
 description: >-
-  NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and six RL variants (PPO nominal,
+  NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and seven RL variants (PPO nominal,
   PPO with +/-20 % coefficient randomisation, PPO on the moderate level, recurrent PPO on the moderate level,
-  SAC with +/-20 % randomisation, SAC on the moderate level; 5 training seeds each) on every task and level, and sweeps of current speed,
+  frame-stacked PPO on the moderate level, SAC with +/-20 % randomisation, SAC on the moderate level; 5 training seeds each) on every task and level, and sweeps of current speed,
   coefficient mismatch, unknown load and navigation noise. Episode i of every cell uses seed i.
 episodes: 100
 seed: 0
@@ -117,6 +117,27 @@ controllers:
   - {name: ppo-memory.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed2}
   - {name: ppo-memory.StationKeeping.s3, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed3}
   - {name: ppo-memory.StationKeeping.s4, path: ../runs/mpc_vs_rl/ppo_memory/StationKeeping-v2/seed4}
+  # ppo_stack: PPO on the moderate distribution seeing its last 4 observations (VecFrameStack: frame stacking, the memory without recurrence)
+  - {name: ppo-stack.Waypoint.s0, path: ../runs/mpc_vs_rl/ppo_stack/Waypoint-v1/seed0}
+  - {name: ppo-stack.Waypoint.s1, path: ../runs/mpc_vs_rl/ppo_stack/Waypoint-v1/seed1}
+  - {name: ppo-stack.Waypoint.s2, path: ../runs/mpc_vs_rl/ppo_stack/Waypoint-v1/seed2}
+  - {name: ppo-stack.Waypoint.s3, path: ../runs/mpc_vs_rl/ppo_stack/Waypoint-v1/seed3}
+  - {name: ppo-stack.Waypoint.s4, path: ../runs/mpc_vs_rl/ppo_stack/Waypoint-v1/seed4}
+  - {name: ppo-stack.PathFollowing.s0, path: ../runs/mpc_vs_rl/ppo_stack/PathFollowing-v1/seed0}
+  - {name: ppo-stack.PathFollowing.s1, path: ../runs/mpc_vs_rl/ppo_stack/PathFollowing-v1/seed1}
+  - {name: ppo-stack.PathFollowing.s2, path: ../runs/mpc_vs_rl/ppo_stack/PathFollowing-v1/seed2}
+  - {name: ppo-stack.PathFollowing.s3, path: ../runs/mpc_vs_rl/ppo_stack/PathFollowing-v1/seed3}
+  - {name: ppo-stack.PathFollowing.s4, path: ../runs/mpc_vs_rl/ppo_stack/PathFollowing-v1/seed4}
+  - {name: ppo-stack.DepthHeading.s0, path: ../runs/mpc_vs_rl/ppo_stack/DepthHeading-v3/seed0}
+  - {name: ppo-stack.DepthHeading.s1, path: ../runs/mpc_vs_rl/ppo_stack/DepthHeading-v3/seed1}
+  - {name: ppo-stack.DepthHeading.s2, path: ../runs/mpc_vs_rl/ppo_stack/DepthHeading-v3/seed2}
+  - {name: ppo-stack.DepthHeading.s3, path: ../runs/mpc_vs_rl/ppo_stack/DepthHeading-v3/seed3}
+  - {name: ppo-stack.DepthHeading.s4, path: ../runs/mpc_vs_rl/ppo_stack/DepthHeading-v3/seed4}
+  - {name: ppo-stack.StationKeeping.s0, path: ../runs/mpc_vs_rl/ppo_stack/StationKeeping-v2/seed0}
+  - {name: ppo-stack.StationKeeping.s1, path: ../runs/mpc_vs_rl/ppo_stack/StationKeeping-v2/seed1}
+  - {name: ppo-stack.StationKeeping.s2, path: ../runs/mpc_vs_rl/ppo_stack/StationKeeping-v2/seed2}
+  - {name: ppo-stack.StationKeeping.s3, path: ../runs/mpc_vs_rl/ppo_stack/StationKeeping-v2/seed3}
+  - {name: ppo-stack.StationKeeping.s4, path: ../runs/mpc_vs_rl/ppo_stack/StationKeeping-v2/seed4}
   # sac: SAC with +/-20 % coefficient randomisation (the shipped config)
   - {name: sac.Waypoint.s0, path: ../runs/mpc_vs_rl/sac/Waypoint-v1/seed0}
   - {name: sac.Waypoint.s1, path: ../runs/mpc_vs_rl/sac/Waypoint-v1/seed1}
@@ -248,6 +269,27 @@ compare:
   - [ppo-memory.StationKeeping.s2, ppo-moderate.StationKeeping.s2]
   - [ppo-memory.StationKeeping.s3, ppo-moderate.StationKeeping.s3]
   - [ppo-memory.StationKeeping.s4, ppo-moderate.StationKeeping.s4]
+  # same task and training seed: frame-stacked vs memoryless PPO, both on the moderate level
+  - [ppo-stack.Waypoint.s0, ppo-moderate.Waypoint.s0]
+  - [ppo-stack.Waypoint.s1, ppo-moderate.Waypoint.s1]
+  - [ppo-stack.Waypoint.s2, ppo-moderate.Waypoint.s2]
+  - [ppo-stack.Waypoint.s3, ppo-moderate.Waypoint.s3]
+  - [ppo-stack.Waypoint.s4, ppo-moderate.Waypoint.s4]
+  - [ppo-stack.PathFollowing.s0, ppo-moderate.PathFollowing.s0]
+  - [ppo-stack.PathFollowing.s1, ppo-moderate.PathFollowing.s1]
+  - [ppo-stack.PathFollowing.s2, ppo-moderate.PathFollowing.s2]
+  - [ppo-stack.PathFollowing.s3, ppo-moderate.PathFollowing.s3]
+  - [ppo-stack.PathFollowing.s4, ppo-moderate.PathFollowing.s4]
+  - [ppo-stack.DepthHeading.s0, ppo-moderate.DepthHeading.s0]
+  - [ppo-stack.DepthHeading.s1, ppo-moderate.DepthHeading.s1]
+  - [ppo-stack.DepthHeading.s2, ppo-moderate.DepthHeading.s2]
+  - [ppo-stack.DepthHeading.s3, ppo-moderate.DepthHeading.s3]
+  - [ppo-stack.DepthHeading.s4, ppo-moderate.DepthHeading.s4]
+  - [ppo-stack.StationKeeping.s0, ppo-moderate.StationKeeping.s0]
+  - [ppo-stack.StationKeeping.s1, ppo-moderate.StationKeeping.s1]
+  - [ppo-stack.StationKeeping.s2, ppo-moderate.StationKeeping.s2]
+  - [ppo-stack.StationKeeping.s3, ppo-moderate.StationKeeping.s3]
+  - [ppo-stack.StationKeeping.s4, ppo-moderate.StationKeeping.s4]
   # same task and training seed: SAC vs PPO, both trained with +/-20 % coefficient randomisation
   - [sac.Waypoint.s0, ppo-rand.Waypoint.s0]
   - [sac.Waypoint.s1, ppo-rand.Waypoint.s1]

@@ -1,7 +1,7 @@
 """Train every RL variant of the MPC-vs-RL study (``studies/mpc_vs_rl.yaml``) with train.py, resumably.
 
     python studies/train_rl_variants.py --dry-run              # the train.py commands, one per line
-    python studies/train_rl_variants.py --jobs 2               # all 6 variants x 4 tasks x 5 seeds (days on 2 cores)
+    python studies/train_rl_variants.py --jobs 2               # all 7 variants x 4 tasks x 5 seeds (days on 2 cores)
     python studies/train_rl_variants.py --variants ppo_nominal,sac --envs StationKeeping --seeds 0,1
     python studies/train_rl_variants.py --resume               # continue interrupted runs; finished ones are skipped
     python studies/train_rl_variants.py --print-study          # the study's controller and compare entries (YAML)
@@ -30,7 +30,7 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +53,7 @@ class Variant:
     timesteps: int
     label: str  # controller-name prefix in studies/mpc_vs_rl.yaml
     description: str
+    overrides: dict[str, Any] = field(default_factory=dict)  # the --hp hyperparameters of env_args (for plan_run)
 
 
 _NOMINAL = {"randomization": None, "perturbation": None}  # train.py's --randomization null
@@ -68,6 +69,10 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
     Variant("ppo_memory", "recurrent_ppo", ("--scenario", "moderate", "--randomization", "null"),
             {"scenario": "moderate", **_NOMINAL}, 2_000_000, "ppo-memory",
             "recurrent PPO (sb3-contrib, LSTM; agents/configs/recurrent_ppo.yaml) on the moderate distribution"),
+    Variant("ppo_stack", "ppo", ("--scenario", "moderate", "--randomization", "null", "--hp", "frame_stack=4"),
+            {"scenario": "moderate", **_NOMINAL}, 2_000_000, "ppo-stack",
+            "PPO on the moderate distribution seeing its last 4 observations (VecFrameStack: frame stacking, "
+            "the memory without recurrence)", {"frame_stack": 4}),
     Variant("sac", "sac", ("--perturbation", "0.2"), {"perturbation": 0.2}, 300_000, "sac",
             "SAC with +/-20 % coefficient randomisation (the shipped config)"),
     Variant("sac_moderate", "sac", ("--scenario", "moderate", "--randomization", "null"),
@@ -78,6 +83,7 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
 #: training distribution (+/-20 % coefficients, or the moderate level) compares the algorithms, each at its own
 #: budget (the variants' timesteps).
 COMPARE = (("ppo_rand", "ppo_nominal"), ("ppo_moderate", "ppo_nominal"), ("ppo_memory", "ppo_moderate"),
+           ("ppo_stack", "ppo_moderate"),
            ("sac", "ppo_rand"), ("sac_moderate", "ppo_moderate"))
 
 
@@ -255,7 +261,7 @@ def plan_runs(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple[int
                     args = ("--algo", variant.algo, "--env", env_id, *variant.env_args, "--seed", str(seed),
                             "--timesteps", str(steps), "--run-dir", shown)
                     check = {"algo": variant.algo, "env_id": env_id, "env_overrides": variant.env_overrides,
-                             "seed": seed, "run_dir": str(folder)}
+                             "overrides": variant.overrides, "seed": seed, "run_dir": str(folder)}
                 else:
                     meta = _read_meta(folder)
                     if meta is None:

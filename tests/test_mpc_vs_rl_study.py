@@ -61,7 +61,7 @@ def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
     policies = [c for c in study.controllers if c.kind == "policy"]
     expected = {str(script.run_folder(tmp_path / "runs" / "mpc_vs_rl", v, e, s).resolve()):
                 (script.controller_name(v, e, s), e) for v in script.VARIANTS for e in ENV_IDS for s in script.SEEDS}
-    assert len(policies) == len(expected) == 6 * 4 * 5
+    assert len(policies) == len(expected) == 7 * 4 * 5
     for c in policies:
         name, env_id = expected[c.path]
         assert c.name == name and c.envs == (env_id.split("/")[-1],)
@@ -81,9 +81,9 @@ def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
     shipped = yaml.safe_load((STUDIES / "mpc_vs_rl.yaml").read_text())
     assert [c for c in shipped["controllers"] if "path" in c] == generated["controllers"]
     assert all(pair in shipped["compare"] for pair in generated["compare"])
-    # every cell gets each task's 4 model-based controllers and 30 policies (6 variants x 5 seeds)
+    # every cell gets each task's 4 model-based controllers and 35 policies (7 variants x 5 seeds)
     cells = study.cells()
-    assert len(cells) == 4 * (4 + sum(len(s.values) for s in study.sweeps)) * (4 + 30)
+    assert len(cells) == 4 * (4 + sum(len(s.values) for s in study.sweeps)) * (4 + 35)
 
 
 PARTS = sorted(p.stem for p in STUDIES.glob("mpc_vs_rl_*.yaml") if p.stem != "mpc_vs_rl_quick")
@@ -150,7 +150,7 @@ def test_dry_run_lists_every_training_command(tmp_path, capsys, monkeypatch):
     code, out, err = _run_script(["--dry-run", "--root", "r"], capsys)
     assert code == 0 and err == ""
     lines = out.splitlines()
-    assert len(lines) == 6 * 4 * 5
+    assert len(lines) == 7 * 4 * 5
     seen = set()
     for line in lines:
         argv = shlex.split(line)
