@@ -47,8 +47,11 @@ Robustness: a failed solve (non-finite or out-of-bounds step, solver status) or 
 ``max_solve_time``) falls back to the shifted previous plan, then to a safe action (no thrust but buoyancy
 compensation); every case is counted in :attr:`MPCController.stats`, logged, and never raises during an episode.
 
-Offset-free tracking (``offset_free=True``): surge and sway disturbance forces estimated from the one-step prediction
-error (first-order filter), fed into the model as parameters. Delay compensation: with a known action delay the
+Offset-free tracking (``offset_free=True``): generalised disturbance forces estimated from the one-step prediction
+error of the velocities (first-order filter), fed into the model as parameters. ``disturbance_axes`` picks the axes:
+surge and sway by default (the sway force is the paper's model uncertainty ``d_Y``); adding heave and yaw also
+estimates the unknown loads' buoyancy offset and yaw moment, which the depth and heading loops otherwise leave as an
+offset. Delay compensation: with a known action delay the
 controller predicts through the already-sent, not yet applied actions (``PlantView.pending_actions()``) before its
 first free control. Adaptive NMPC (``adaptive=True``): :class:`RecursiveLeastSquares` on Eq. 3's equation-error
 regressors updates the model parameters online from the measured trajectory.
@@ -83,6 +86,9 @@ from coefficients.schema import HYDRODYNAMIC_NAMES
 
 log = logging.getLogger(__name__)
 SOLVERS = ("rti", "gn", "ipopt")
+#: Axes of the offset-free disturbance estimate, in the order of the MPC's disturbance parameters: forces in surge,
+#: sway and heave (N) and the yaw moment (N m), estimated from the errors of u, v, w and r.
+DISTURBANCE_AXES = ("surge", "sway", "heave", "yaw")
 #: QP solvers of the Gauss-Newton routes: ``hpipm`` gets the sparse OCP-structured QP (HPIPM called directly,
 #: :class:`HpipmOcp`; ``hpipm-casadi``: the same QP through CasADi's conic interface), the others the condensed one.
 QP_SOLVERS = ("hpipm", "hpipm-casadi", "daqp", "qpoases", "osqp", "qrqp", "proxqp")
@@ -143,7 +149,8 @@ class MPCConfig:
         max_solve_time: A solve slower than this (s) counts as late and its plan is not used; default: no limit.
         depth_bounds: Optional ``(min, max)`` depth constraint (m) on the predicted states.
         max_speed: Optional bound on ``|u|`` (m/s).
-        offset_free: Estimate and compensate surge/sway disturbance forces (module docstring).
+        offset_free: Estimate and compensate disturbance forces on ``disturbance_axes`` (module docstring).
+        disturbance_axes: The axes the offset-free estimate covers, of :data:`DISTURBANCE_AXES`.
         estimator_gain: First-order filter gain of the disturbance estimate, in (0, 1].
         forgetting: Forgetting factor of the adaptive estimator, in (0, 1].
         solver_options: Extra options passed to the CasADi solver (IPOPT or the QP solver).
@@ -168,6 +175,7 @@ class MPCConfig:
     depth_bounds: tuple[float, float] | None = None
     max_speed: float | None = None
     offset_free: bool = False
+    disturbance_axes: tuple[str, ...] = ("surge", "sway")
     estimator_gain: float = 0.3
     forgetting: float = 0.995
     solver_options: dict[str, Any] = field(default_factory=dict)
@@ -189,6 +197,11 @@ class MPCConfig:
         if isinstance(self.rti_tolerance, bool) or not (isinstance(self.rti_tolerance, (int, float))
                                                          and self.rti_tolerance >= 0):
             raise ValueError(f"rti_tolerance must be a non-negative number, got {self.rti_tolerance!r}")
+        axes = self.disturbance_axes
+        if isinstance(axes, str) or not isinstance(axes, (list, tuple)) or not axes \
+                or any(a not in DISTURBANCE_AXES for a in axes) or len(set(axes)) != len(axes):
+            raise ValueError(f"disturbance_axes must be distinct names of {list(DISTURBANCE_AXES)}, got {axes!r}")
+        object.__setattr__(self, "disturbance_axes", tuple(axes))  # a YAML list is accepted; hashable either way
         if not 0 < self.estimator_gain <= 1:
             raise ValueError(f"estimator_gain must lie in (0, 1], got {self.estimator_gain!r}")
         if not 0 < self.forgetting <= 1:
@@ -239,7 +252,7 @@ class NMPC:
         self.nu = 3
         self.nx = 8 + self.n_lag + self.nu
         self.n_ref = len(self.task.control_reference_names)
-        self.np = self.n_ref + N_THETA + 2
+        self.np = self.n_ref + N_THETA + len(DISTURBANCE_AXES)
         self.thrusters = ThrusterModel(layout, "wrench", self.dt, self.lag)  # the env's one thruster model
         self.D = layout.pseudo_inverse * layout.wrench_limits[0][None, :]  # commanded forces = D u
         self.f_min, self.f_max = layout.min_forces.astype(float), layout.max_forces.astype(float)
@@ -265,7 +278,7 @@ class NMPC:
     def _split_p(self, p: Any) -> tuple[Any, Any, Any]:
         ref = p[: self.n_ref]
         theta = p[self.n_ref: self.n_ref + N_THETA]
-        d = p[self.n_ref + N_THETA: self.n_ref + N_THETA + 2]
+        d = p[self.n_ref + N_THETA: self.n_ref + N_THETA + len(DISTURBANCE_AXES)]
         return ref, theta, d
 
     def _model(self, x: Any, u: Any, p: Any, substeps: int) -> Any:
@@ -276,7 +289,7 @@ class NMPC:
         forces = [x[8 + i] for i in range(self.n_lag)] if self.lag else commanded
         delivered, after = tm.respond(ops, forces, commanded)
         tau = tm.wrench(ops, delivered)
-        tau = ca.vertcat(tau[0] + d[0], tau[1], tau[2])
+        tau = ca.vertcat(tau[0] + d[0], tau[1] + d[2], tau[2] + d[3])  # (X, Z, N); sway's d[1] is d_Y
         nxt = dynamics.rk4_step(x[:8], tau, ModelParameters(*[theta[i] for i in range(N_THETA)]), self.dt, d[1],
                                 None, smooth_abs=self.config.smooth_abs, substeps=substeps)
         return ca.vertcat(nxt, *(after if self.lag else []), u)
@@ -1235,6 +1248,8 @@ class MPCController(Controller):
             self.nominal
         self.nmpc = NMPC(self.simulation, config)
         self.theta = theta_of(self.model)
+        #: 1 on the axes the offset-free estimate covers, 0 elsewhere (their estimates stay zero)
+        self._estimated = np.array([float(a in config.disturbance_axes) for a in DISTURBANCE_AXES])
         for i in range(self.num_envs):
             self.reset_memory(i)
 
@@ -1251,7 +1266,7 @@ class MPCController(Controller):
         rls = None
         if self.config.adaptive:
             rls = RecursiveLeastSquares(self.model, lam=self.config.forgetting)
-        self._memory[index] = {"warm": None, "plan": None, "plan_index": 0, "dist": np.zeros(2),
+        self._memory[index] = {"warm": None, "plan": None, "plan_index": 0, "dist": np.zeros(len(DISTURBANCE_AXES)),
                                "u_prev": np.zeros(3), "x_prev": None, "progress": None, "theta": theta, "rls": rls,
                                "tau_prev": None}
 
@@ -1340,10 +1355,11 @@ class MPCController(Controller):
         if self.config.offset_free and mem["x_prev"] is not None:
             p = nmpc.parameters(np.zeros((nmpc.N + 1, nmpc.n_ref)), mem["theta"], mem["dist"])[:, 0]
             predicted = np.asarray(nmpc.F(mem["x_prev"], mem["u_prev"], p)).ravel()
-            innovation = state[4:6] - predicted[4:6]
+            innovation = state[4:8] - predicted[4:8]  # u, v, w, r: one per axis of DISTURBANCE_AXES
             m = model_parameters(ModelParameters(*mem["theta"]))
             gain, dt = self.config.estimator_gain, nmpc.dt
-            mem["dist"] = np.clip(mem["dist"] + gain * np.array([m.m11, m.m22]) * innovation / dt, -20.0, 20.0)
+            step = gain * np.array([m.m11, m.m22, m.m33, m.m44]) * innovation / dt * self._estimated
+            mem["dist"] = np.clip(mem["dist"] + step, -20.0, 20.0)
         refs = self.stage_references(index, view, state)
         P = nmpc.parameters(refs, mem["theta"], mem["dist"])
         x0 = x_aug

@@ -40,7 +40,7 @@ import agents.mpc as mpc_module
 import auv_env
 from agents.base import Controller, PlantView
 from agents.evaluate import run_episodes
-from agents.mpc import HpipmOcp, MPCController
+from agents.mpc import DISTURBANCE_AXES, HpipmOcp, MPCController
 
 TASKS = ("Waypoint", "PathFollowing", "DepthHeading", "StationKeeping")
 ROUTES = {"rti-hpipm": {"solver": "rti", "qp_solver": "hpipm"},
@@ -149,7 +149,7 @@ class CostRecorder:
         refs = self.scorer.stage_references(0, view, truth)
         action, state = self.controller.predict(observation, state, episode_start, deterministic)
         u = np.asarray(action, dtype=float).ravel()[:3]
-        p = self.scorer.nmpc.parameters(refs, self.scorer.theta, np.zeros(2))
+        p = self.scorer.nmpc.parameters(refs, self.scorer.theta, np.zeros(len(DISTURBANCE_AXES)))
         self.costs[-1] += self.scorer.nmpc.stage_cost(x_aug, u, p[:, 0])
         mem["u_prev"] = u
         return action, state

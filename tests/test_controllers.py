@@ -8,7 +8,7 @@ import auv_env
 from agents.evaluate import evaluate
 from agents.evaluate import main as evaluate_main
 from agents.los_pid import LOSPIDController
-from agents.mpc import MPCController
+from agents.mpc import MPCConfig, MPCController
 
 
 def _episodes(env, controller, seeds):
@@ -127,6 +127,34 @@ def test_offset_free_estimate_converges_to_a_constant_disturbance():
         action, _ = mpc.predict(obs)
         obs, *_ = env.step(action)
     assert mpc._memory[0]["dist"][1] == pytest.approx(4.0, rel=0.2)
+
+
+@pytest.mark.parametrize("axes", [("surge", "sway"), ("surge", "sway", "heave", "yaw")])
+def test_offset_free_estimates_the_unknown_loads_on_the_axes_it_covers(axes):
+    # loads of 30 % of the authority with random signs on surge, heave and yaw, no sway disturbance: the estimate
+    # converges to env.unwrapped.loads (the truth) on every covered axis; uncovered axes stay at zero
+    env = gym.make("auv_env/DepthHeading-v3", disturbance=None,
+                   loads={"surge": 0.3, "heave": 0.3, "yaw": 0.3, "distribution": "bounds"})
+    mpc = MPCController(env, offset_free=True, disturbance_axes=list(axes))  # a YAML list is accepted
+    obs, _ = env.reset(seed=1)
+    for _ in range(300):
+        action, _ = mpc.predict(obs)
+        obs, *_ = env.step(action)
+    loads_x, loads_z, loads_n = env.unwrapped.loads
+    assert min(abs(loads_x), abs(loads_z), abs(loads_n)) > 1.0
+    surge, sway, heave, yaw = mpc._memory[0]["dist"]
+    assert surge == pytest.approx(loads_x, rel=0.02)
+    if "heave" in axes:
+        assert (heave, yaw) == (pytest.approx(loads_z, rel=0.02), pytest.approx(loads_n, rel=0.02))
+        assert abs(sway) < 0.05
+    else:  # the heave and yaw loads are left to the depth and heading loops (and leak into the sway estimate)
+        assert heave == yaw == 0.0 and abs(sway) > 0.5
+
+
+@pytest.mark.parametrize("axes", ["heave", [], ["surge", "surge"], ["pitch"]])
+def test_offset_free_axes_are_checked(axes):
+    with pytest.raises(ValueError, match="disturbance_axes"):
+        MPCConfig(offset_free=True, disturbance_axes=axes)
 
 
 def test_thrusters_action_mode():

@@ -9,10 +9,12 @@ import pytest
 
 import auv_env
 import coefficients
-from agents.mpc import HYDRO_NAMES, MPCController, RecursiveLeastSquares, theta_of
+from agents.mpc import DISTURBANCE_AXES, HYDRO_NAMES, MPCController, RecursiveLeastSquares, theta_of
 from auv_env.identification import exciting_rollout
 from auv_env.ops import FLOAT_OPS
 from auv_env.tasks import WaypointTask
+
+NO_DISTURBANCE = np.zeros(len(DISTURBANCE_AXES))  # the MPC's disturbance parameters, all zero
 
 
 def _run(env, controller, seed, steps=None):
@@ -37,7 +39,7 @@ def test_one_step_prediction_matches_the_adaptive_plant():
     nmpc = mpc.nmpc
     assert nmpc.substeps == env.unwrapped.simulation.prediction_substeps
     rng = np.random.default_rng(0)
-    p = nmpc.parameters(np.zeros((nmpc.N + 1, nmpc.n_ref)), mpc.theta, np.zeros(2))[:, 0]
+    p = nmpc.parameters(np.zeros((nmpc.N + 1, nmpc.n_ref)), mpc.theta, NO_DISTURBANCE)[:, 0]
     worst = np.zeros(12)
     for _ in range(25):
         x = mpc.augmented_state(0, mpc.views[0], np.asarray(env.unwrapped.state))
@@ -83,7 +85,7 @@ def test_gauss_newton_routes_agree_with_ipopt(warm_problems, qp_solver):
             x0 = np.concatenate([state, forces, u_prev])
             refs = np.asarray(env.unwrapped.simulation.task.control_reference(
                 FLOAT_OPS, env.unwrapped.reference, {}, state.tolist(), t, nmpc.N, nmpc.dt, nmpc.weights))
-            P = nmpc.parameters(refs, mpc.theta, np.zeros(2))
+            P = nmpc.parameters(refs, mpc.theta, NO_DISTURBANCE)
             warm, ok, _ = nmpc.solve(x0, P, None)  # a converged start, then the RTI from its shift
             assert ok
             sol, ok, _ = nmpc.solve(x0, P, warm if mpc is rti else None)
@@ -106,7 +108,7 @@ def test_default_qp_tolerance_keeps_the_real_time_step(warm_problems):
             x0 = np.concatenate([state, forces, u_prev])
             refs = np.asarray(env.unwrapped.simulation.task.control_reference(
                 FLOAT_OPS, env.unwrapped.reference, {}, state.tolist(), t, nmpc.N, nmpc.dt, nmpc.weights))
-            P = nmpc.parameters(refs, mpc.theta, np.zeros(2))
+            P = nmpc.parameters(refs, mpc.theta, NO_DISTURBANCE)
             warm, ok, _ = exact.nmpc.solve(x0, P, None)  # the same converged start for both
             assert ok
             sol, ok, _ = nmpc.solve(x0, P, warm)
@@ -287,7 +289,7 @@ def _closed_loop_cost(env, mpc, seed, steps):
     for k in range(steps):
         truth = np.asarray(env.unwrapped.state, dtype=float)
         x_aug = mpc.augmented_state(0, view, truth)
-        p = nmpc.parameters(mpc.stage_references(0, view, truth), mpc.theta, np.zeros(2))
+        p = nmpc.parameters(mpc.stage_references(0, view, truth), mpc.theta, NO_DISTURBANCE)
         action, _ = mpc.predict(obs, episode_start=np.array([k == 0]))
         total += nmpc.stage_cost(x_aug, mpc._memory[0]["u_prev"], p[:, 0])
         obs, *_ = env.step(action)
@@ -336,7 +338,7 @@ def test_direct_hpipm_data_and_step_match_references():
     assert hasattr(nmpc, "hpipm") and nmpc._buffer_call is not None
     state = np.asarray(env.unwrapped.state, dtype=float)
     x0 = direct.augmented_state(0, direct.views[0], state)
-    P = nmpc.parameters(direct.stage_references(0, direct.views[0], state), direct.theta, np.zeros(2))
+    P = nmpc.parameters(direct.stage_references(0, direct.views[0], state), direct.theta, NO_DISTURBANCE)
     rng = np.random.default_rng(0)
     U = rng.uniform(-0.3, 0.3, (3, nmpc.N))
     X = np.asarray(nmpc.rollout(x0, U, P[:, : nmpc.N])) + rng.normal(0, 1e-3, (nmpc.nx, nmpc.N))  # with gaps
@@ -397,7 +399,7 @@ def test_partial_condensing_gives_the_same_step():
     assert [m.nmpc.hpipm.condensed for m in mpcs] == [False, True]
     nmpc, state = mpcs[0].nmpc, np.asarray(env.unwrapped.state, dtype=float)
     x0 = mpcs[0].augmented_state(0, mpcs[0].views[0], state)
-    P = nmpc.parameters(mpcs[0].stage_references(0, mpcs[0].views[0], state), mpcs[0].theta, np.zeros(2))
+    P = nmpc.parameters(mpcs[0].stage_references(0, mpcs[0].views[0], state), mpcs[0].theta, NO_DISTURBANCE)
     U = np.random.default_rng(1).uniform(-0.5, 0.5, (3, nmpc.N))
     X = np.asarray(nmpc.rollout(x0, U, P[:, : nmpc.N]))
     steps = [m.nmpc.gn_step(m.nmpc.qp_data(x0, X, U, P), X, U, x0, P) for m in mpcs]

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from agents.mpc import HPIPM_DIR_VARIABLE, HpipmOcp, MPCController
+from agents.mpc import DISTURBANCE_AXES, HPIPM_DIR_VARIABLE, HpipmOcp, MPCController
 
 USER_HPIPM = os.environ.get(HPIPM_DIR_VARIABLE)
 
@@ -89,7 +89,7 @@ def test_a_user_hpipm_solves_the_same_qp_as_the_wheels(fresh_binding):
     wheel = Wheel(*nmpc.hpipm_layout, tight)
     state = np.asarray(env.unwrapped.state, dtype=float)
     x0 = mpc.augmented_state(0, mpc.views[0], state)
-    P = nmpc.parameters(mpc.stage_references(0, mpc.views[0], state), mpc.theta, np.zeros(2))
+    P = nmpc.parameters(mpc.stage_references(0, mpc.views[0], state), mpc.theta, np.zeros(len(DISTURBANCE_AXES)))
     U = np.random.default_rng(1).uniform(-0.5, 0.5, (3, nmpc.N))
     X = np.asarray(nmpc.rollout(x0, U, P[:, : nmpc.N]))
     nmpc.qp_data(x0, X, U, P)
