@@ -20,7 +20,7 @@
 # parts with --resume, or on Ray: --backend ray --ray-address auto --workers N.
 name: mpc_vs_rl
 description: >-
-  NMPC (nominal model, offset-free, oracle with the true plant), LOS/PID and seven RL variants (PPO nominal,
+  NMPC (nominal model, offset-free on four axes, oracle with the true plant), LOS/PID and seven RL variants (PPO nominal,
   PPO with +/-20 % coefficient randomisation, PPO on the moderate level, recurrent PPO on the moderate level,
   frame-stacked PPO on the moderate level, SAC with +/-20 % randomisation, SAC on the moderate level; 5 training seeds each) on every task and level, and sweeps of current speed,
   coefficient mismatch, unknown load and navigation noise. Episode i of every cell uses seed i.
@@ -30,7 +30,9 @@ batch_episodes: 25
 controllers:
   # model-based (default horizon N = 20, rti)
   - {name: nmpc, type: mpc}
-  - {name: nmpc-offset-free, type: mpc, options: {offset_free: true}}
+  # offset-free on all four axes: the two-axis estimator of parts 1-16 leaves the heave and yaw loads as offsets
+  # (part 18: DepthHeading `hard` 69 % against 2 %)
+  - {name: nmpc-offset-free-4dof, type: mpc, options: {offset_free: true, disturbance_axes: [surge, sway, heave, yaw]}}
   - {name: nmpc-oracle, type: mpc, options: {oracle: true}}
   - {name: los-pid, type: pid}
   # ppo_nominal: PPO on the nominal plant (no coefficient randomisation; the default OU sway disturbance)
@@ -206,7 +208,7 @@ sweeps:
     stressor: navigation
     values: [perfect, moderate, hard, extreme]
 compare:
-  - [nmpc-offset-free, nmpc]
+  - [nmpc-offset-free-4dof, nmpc]
   - [nmpc, los-pid]
   # same task and training seed: randomised vs nominal training, level-distribution vs nominal, memory vs none
   - [ppo-rand.Waypoint.s0, ppo-nominal.Waypoint.s0]

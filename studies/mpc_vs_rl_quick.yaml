@@ -12,7 +12,8 @@ batch_episodes: 2                 # as the full study batches its policies' epis
 max_episode_steps: 60
 controllers:
   - {name: nmpc, type: mpc, options: {horizon: 10}}
-  - {name: nmpc-offset-free, type: mpc, options: {horizon: 10, offset_free: true}}
+  - {name: nmpc-offset-free-4dof, type: mpc, options: {horizon: 10, offset_free: true,
+                                                disturbance_axes: [surge, sway, heave, yaw]}}
   - {name: nmpc-oracle, type: mpc, options: {horizon: 10, oracle: true}}
   - {name: los-pid, type: pid}
 envs:
@@ -36,6 +37,6 @@ sweeps:
     stressor: navigation
     values: [perfect, hard]
 compare:
-  - [nmpc-offset-free, nmpc]
+  - [nmpc-offset-free-4dof, nmpc]
   - [nmpc, los-pid]
 oracle: nmpc-oracle

@@ -20,8 +20,9 @@ from tests.helpers import load_script
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
 ENV_IDS = ("auv_env/Waypoint-v1", "auv_env/PathFollowing-v1", "auv_env/DepthHeading-v3", "auv_env/StationKeeping-v2")
-MODEL_BASED = {"nmpc": {}, "nmpc-offset-free": {"offset_free": True}, "nmpc-oracle": {"oracle": True},
-               "los-pid": {}}
+MODEL_BASED = {"nmpc": {}, "nmpc-offset-free-4dof": {"offset_free": True,
+                                                     "disturbance_axes": ["surge", "sway", "heave", "yaw"]},
+               "nmpc-oracle": {"oracle": True}, "los-pid": {}}
 
 
 def _load_script():
