@@ -150,7 +150,9 @@ class MPCConfig:
         depth_bounds: Optional ``(min, max)`` depth constraint (m) on the predicted states.
         max_speed: Optional bound on ``|u|`` (m/s).
         offset_free: Estimate and compensate disturbance forces on ``disturbance_axes`` (module docstring).
-        disturbance_axes: The axes the offset-free estimate covers, of :data:`DISTURBANCE_AXES`.
+        disturbance_axes: The axes the offset-free estimate covers, of :data:`DISTURBANCE_AXES`. The default
+            (surge, sway) is what the published study parts 1-16 ran; all four axes is the full study's
+            offset-free NMPC (on DepthHeading's ``hard`` level 69 % success against 2 %, README parts 18-19).
         estimator_gain: First-order filter gain of the disturbance estimate, in (0, 1].
         forgetting: Forgetting factor of the adaptive estimator, in (0, 1].
         solver_options: Extra options passed to the CasADi solver (IPOPT or the QP solver).
