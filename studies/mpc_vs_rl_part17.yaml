@@ -4,11 +4,12 @@
 # 30 %, a 3-step actuation delay, the stressor a memoryless policy cannot see) and episodes, 100 per cell;
 # 15 controllers x 7 cells x 100 episodes = 10,500 episodes. The model-based controllers' rows on the same episodes
 # are part 14's (episode i of every cell uses seed i in both parts). The memoryless PPO policies here are retrained
-# with part 14's command on another machine, which reproduces them only approximately (episode returns within
-# 0.1-0.3 %), so the pairs compare policies trained in the same session.
+# with part 14's command in a later session on another machine, which reproduces them only approximately (episode
+# returns differ by a median 0.2 %; 3,491 of 3,500 episodes end the same way), so the pairs compare policies trained
+# in the same session.
 #
 #   python studies/train_rl_variants.py --variants ppo_moderate,ppo_stack,ppo_memory --envs DepthHeading \
-#       --timesteps 400000                   # PPO 3-6 min a run, recurrent PPO 25-40 min, on one core
+#       --timesteps 400000                   # PPO 4-7 min a run, recurrent PPO 15-32 min, on a busy core
 #   python -m agents.study studies/mpc_vs_rl_part17.yaml --out studies/results/mpc_vs_rl_part17 --workers 2
 #   python -m agents.study report studies/results/mpc_vs_rl_part17
 name: mpc_vs_rl_part17
