@@ -51,10 +51,10 @@ Offset-free tracking (``offset_free=True``): generalised disturbance forces esti
 error of the velocities (first-order filter), fed into the model as parameters. ``disturbance_axes`` picks the axes:
 surge and sway by default (the sway force is the paper's model uncertainty ``d_Y``); adding heave and yaw also
 estimates the unknown loads' buoyancy offset and yaw moment, which the depth and heading loops otherwise leave as an
-offset. Delay compensation: with a known action delay the
-controller predicts through the already-sent, not yet applied actions (``PlantView.pending_actions()``) before its
-first free control. Adaptive NMPC (``adaptive=True``): :class:`RecursiveLeastSquares` on Eq. 3's equation-error
-regressors updates the model parameters online from the measured trajectory.
+offset. Delay compensation: with a known action delay the controller predicts through the already-sent, not yet
+applied actions (``PlantView.pending_actions()``) before its first free control. Adaptive NMPC
+(``adaptive=True``): :class:`RecursiveLeastSquares` on Eq. 3's equation-error regressors updates the model
+parameters online from the measured trajectory.
 """
 
 from __future__ import annotations
