@@ -4,8 +4,9 @@
 # navigation-noise presets - and the `nominal` level as every policy's baseline; 15 policies x 6 cells x 100
 # episodes = 9,000 episodes. The model-based controllers' rows on the same episodes are parts 24 (the sweeps) and 11
 # and 19 (`nominal`): episode i of every cell uses seed i in all of them. Part 11's policies were not kept; these
-# are retrained with its commands in a later session on another machine, which reproduces them only approximately
-# (part 17), so pairs compare policies trained in the same session.
+# are retrained with its commands in a later session on another machine. Unlike PathFollowing's and DepthHeading's
+# (parts 17 and 21), they reproduce part 11's closely: their `nominal` episodes end as part 11's did, with returns
+# within 2e-6 relative.
 #
 #   python studies/train_rl_variants.py --variants ppo_nominal,ppo_rand --envs StationKeeping --timesteps 400000
 #   python studies/train_rl_variants.py --variants ppo_moderate --envs StationKeeping --timesteps 500000
