@@ -1,0 +1,149 @@
+"""Why the StationKeeping controllers differ under noisy navigation (study parts 24-25): the estimate they hold.
+
+    python studies/station_keeping_navigation.py [--study studies/mpc_vs_rl_part24.yaml --study ...]
+        [--navigation extreme] [--episodes 20] [--controllers nmpc,ppo-nominal.StationKeeping.s0,...]
+
+Every controller but the oracle sees only the onboard navigation solution (:mod:`auv_env.sensing.navigation`), so it
+regulates the *estimated* pose to the target; the true distance, which scores the episode, is that plus the
+estimate's error. Which term separates two controllers says why one holds station better: holding the estimate
+tighter, or moving in a way that keeps the estimate closer to the truth (dead reckoning drifts with speed: the
+heading noise and the DVL's scale error act on the velocity, and a DVL dropout holds the last velocity). For every
+controller of the studies' StationKeeping cell under the ``--navigation`` preset (a sweep value, from the nominal
+level; run folders of learned controllers come from ``studies/train_rl_variants.py``), this runs the studies'
+episodes (seeds ``seed, seed + 1, ...``) through ``agents.evaluate.run_episodes`` and records each step the true and
+the estimated position (truth for analysis only). Per controller it prints the success rate and the medians over the
+episodes of each episode's RMS (over its second half) of: the true horizontal distance to the target, the estimated
+one (what the controller sees), the estimate's horizontal error, and the true speed over ground; then the
+Spearman correlation (scipy) over all episodes of the estimate's error with the true distance and with the speed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_STUDIES = (str(ROOT / "studies" / "mpc_vs_rl_part24.yaml"), str(ROOT / "studies" / "mpc_vs_rl_part25.yaml"))
+#: Per-step record columns: true x, y, estimated x, y, true speed over ground (m, m, m, m, m/s).
+COLUMNS = ("x", "y", "x_est", "y_est", "speed")
+
+
+class NavigationLog(gym.Wrapper):
+    """Records, after each step, the plant's true horizontal position and speed and the navigation estimate's."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.episodes: list[list[tuple[float, ...]]] = []
+        self.targets: list[tuple[float, float]] = []
+
+    def reset(self, **kwargs: Any) -> Any:
+        """Reset the env, then start a new episode's record at its target."""
+        out = self.env.reset(**kwargs)
+        ref = self.env.unwrapped.reference
+        self.episodes.append([])
+        self.targets.append((float(ref["target_x"]), float(ref["target_y"])))
+        return out
+
+    def step(self, action: Any) -> Any:
+        """Step, then record the true and estimated position and the true speed over ground."""
+        out = self.env.step(action)
+        plant = self.env.unwrapped
+        state, estimate = plant.state, plant.navigation_estimate
+        self.episodes[-1].append((float(state[0]), float(state[1]), float(estimate[0]), float(estimate[1]),
+                                  math.hypot(float(state[4]), float(state[5]))))
+        return out
+
+
+def episode_errors(record: list[tuple[float, ...]], target: tuple[float, float]) -> dict[str, float]:
+    """RMS over the second half of an episode: true and estimated distance, estimate error, true speed."""
+    half = np.asarray(record[len(record) // 2:], dtype=float).reshape(-1, len(COLUMNS))
+    if not half.size:
+        return {k: math.nan for k in ("true", "estimated", "error", "speed")}
+    true = np.hypot(half[:, 0] - target[0], half[:, 1] - target[1])
+    estimated = np.hypot(half[:, 2] - target[0], half[:, 3] - target[1])
+    error = np.hypot(half[:, 2] - half[:, 0], half[:, 3] - half[:, 1])
+    rms = lambda a: float(np.sqrt(np.mean(a * a)))  # noqa: E731
+    return {"true": rms(true), "estimated": rms(estimated), "error": rms(error), "speed": rms(half[:, 4])}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the episodes and print the table and the correlations."""
+    from scipy import stats
+
+    from agents.evaluate import UsageError, run_episodes
+    from agents.study.runner import build_task
+    from agents.study.spec import StudyError, load_study
+
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--study", action="append", default=None,
+                        help="a study file (repeatable; default parts 24 and 25)")
+    parser.add_argument("--navigation", default="extreme", help="the navigation sweep value (default extreme)")
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--controllers", default=None, help="comma-separated study controller names (default: all)")
+    args = parser.parse_args(argv)
+    try:
+        if args.episodes < 1:
+            raise UsageError(f"--episodes must be at least 1, got {args.episodes}")
+        tasks, seen = [], set()
+        for path in args.study or DEFAULT_STUDIES:
+            for task in load_study(path).tasks():
+                key = task["key"]
+                if (task["episode"] == 0 and key[3] == "navigation" and json.loads(key[4]) == args.navigation
+                        and task["env_id"].split("/")[-1].startswith("StationKeeping")
+                        and task["controller"]["name"] not in seen):
+                    seen.add(task["controller"]["name"])
+                    tasks.append(task)
+        if not tasks:
+            raise UsageError(f"--navigation {args.navigation!r}: no StationKeeping cell of the studies has that "
+                             "navigation sweep value")
+        names = [t["controller"]["name"] for t in tasks]
+        if args.controllers is not None:
+            wanted = [n for n in args.controllers.split(",") if n]
+            unknown = [n for n in wanted if n not in names]
+            if unknown or not wanted:
+                raise UsageError(f"--controllers: {', '.join(unknown) or 'none given'}: not a controller of the "
+                                 f"studies' StationKeeping cell (they have {', '.join(names)})")
+            tasks = [t for t in tasks if t["controller"]["name"] in wanted]
+        # every env and controller is built before the first episode, so a bad run folder stops the script at once
+        runs = []
+        for task in tasks:
+            env, controller = build_task(task)
+            runs.append((task, NavigationLog(env), controller))
+    except (UsageError, StudyError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+    print(f"StationKeeping, navigation {args.navigation!r}, {args.episodes} episodes; medians over the episodes of "
+          "second-half RMS values")
+    print(f"{'controller':32s} success  true dist (m)  estimated dist (m)  estimate error (m)  speed (m/s)")
+    pooled = []
+    for task, env, controller in runs:
+        rows = run_episodes(controller, env, args.episodes, task["seed"])["rows"]
+        errors = [episode_errors(rec, target) for rec, target in zip(env.episodes, env.targets, strict=True)]
+        pooled += errors
+        med = {k: float(np.nanmedian([e[k] for e in errors])) for k in ("true", "estimated", "error", "speed")}
+        success = float(np.mean([r["success"] for r in rows]))
+        print(f"{task['controller']['name']:32s} {success:6.0%}   {med['true']:12.2f}  {med['estimated']:18.2f}  "
+              f"{med['error']:18.2f}  {med['speed']:11.3f}")
+    table = {k: np.array([e[k] for e in pooled]) for k in ("true", "error", "speed")}
+    finite = np.isfinite(table["true"]) & np.isfinite(table["error"]) & np.isfinite(table["speed"])
+    if finite.sum() < 3:
+        print("Spearman rank correlation: undefined (fewer than 3 episodes)")
+        return 0
+    parts = []
+    for key, label in (("true", "true distance"), ("speed", "speed")):
+        rho = stats.spearmanr(table["error"][finite], table[key][finite])
+        parts.append(f"with the {label} {rho.statistic:.2f} (p = {rho.pvalue:.1g})")
+    print(f"Spearman rank correlation of the estimate's error over {int(finite.sum())} episodes: {'; '.join(parts)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
