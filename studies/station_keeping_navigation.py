@@ -2,6 +2,7 @@
 
     python studies/station_keeping_navigation.py [--study studies/mpc_vs_rl_part24.yaml --study ...]
         [--navigation extreme] [--episodes 20] [--controllers nmpc,ppo-nominal.StationKeeping.s0,...]
+        [--sensor heading_std_deg=0 ...]
 
 Every controller but the oracle sees only the onboard navigation solution (:mod:`auv_env.sensing.navigation`), so it
 regulates the *estimated* pose to the target; the true distance, which scores the episode, is that plus the
@@ -15,6 +16,8 @@ the estimated position (truth for analysis only). Per controller it prints the s
 episodes of each episode's RMS (over its second half) of: the true horizontal distance to the target, the estimated
 one (what the controller sees), the estimate's horizontal error, and the true speed over ground; then the
 Spearman correlation (scipy) over all episodes of the estimate's error with the true distance and with the speed.
+``--sensor KEY=VALUE`` changes one data-sheet value of the preset (:data:`auv_env.sensing.navigation.PRESETS`) for
+every controller, an ablation of which sensor error does the damage.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import argparse
 import json
 import math
 import sys
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
@@ -73,6 +77,39 @@ def episode_errors(record: list[tuple[float, ...]], target: tuple[float, float])
     return {"true": rms(true), "estimated": rms(estimated), "error": rms(error), "speed": rms(half[:, 4])}
 
 
+def sensor_sheet(preset: str, overrides: list[str]) -> Any:
+    """The navigation keyword for ``preset`` with ``KEY=VALUE`` data-sheet overrides (the preset name without any).
+
+    Raises:
+        UsageError: an override that is not ``KEY=NUMBER``, a preset without a data sheet, or a value the
+            :class:`~auv_env.sensing.navigation.Navigation` data sheet rejects (the message names the field).
+    """
+    from agents.evaluate import UsageError
+    from auv_env.sensing.navigation import PRESETS, Navigation
+
+    if not overrides:
+        return preset
+    if preset not in PRESETS:
+        raise UsageError(f"--sensor: the navigation {preset!r} has no data sheet to change (presets: {list(PRESETS)})")
+    sheet: dict[str, float] = dict(PRESETS[preset])
+    known = [f.name for f in fields(Navigation)]
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        try:
+            sheet[key.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not key.strip():
+            raise UsageError(f"--sensor {item!r}: expected KEY=NUMBER, e.g. heading_std_deg=0")
+        if key.strip() not in known:
+            raise UsageError(f"--sensor {item!r}: unknown data-sheet key; known: {', '.join(known)}")
+    try:
+        Navigation(**sheet)
+    except ValueError as exc:
+        raise UsageError(f"--sensor: {exc}") from None
+    return sheet
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the episodes and print the table and the correlations."""
     from scipy import stats
@@ -87,10 +124,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--navigation", default="extreme", help="the navigation sweep value (default extreme)")
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--controllers", default=None, help="comma-separated study controller names (default: all)")
+    parser.add_argument("--sensor", action="append", default=[], metavar="KEY=VALUE",
+                        help="override one data-sheet value of the preset (repeatable)")
     args = parser.parse_args(argv)
     try:
         if args.episodes < 1:
             raise UsageError(f"--episodes must be at least 1, got {args.episodes}")
+        navigation = sensor_sheet(args.navigation, args.sensor)
         tasks, seen = [], set()
         for path in args.study or DEFAULT_STUDIES:
             for task in load_study(path).tasks():
@@ -114,14 +154,17 @@ def main(argv: list[str] | None = None) -> int:
         # every env and controller is built before the first episode, so a bad run folder stops the script at once
         runs = []
         for task in tasks:
+            if args.sensor:
+                task = {**task, "env_kwargs": {**task["env_kwargs"], "navigation": navigation}}
             env, controller = build_task(task)
             runs.append((task, NavigationLog(env), controller))
     except (UsageError, StudyError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
-    print(f"StationKeeping, navigation {args.navigation!r}, {args.episodes} episodes; medians over the episodes of "
-          "second-half RMS values")
+    changed = "".join(f", {item}" for item in args.sensor)
+    print(f"StationKeeping, navigation {args.navigation!r}{changed}, {args.episodes} episodes; medians over the "
+          "episodes of second-half RMS values")
     print(f"{'controller':32s} success  true dist (m)  estimated dist (m)  estimate error (m)  speed (m/s)")
     pooled = []
     for task, env, controller in runs:

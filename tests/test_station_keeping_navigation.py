@@ -85,3 +85,36 @@ def test_mistakes_are_one_line_and_exit_2(tmp_path, capsys, args, message):
     assert _script().main(["--study", str(_study(tmp_path)), *args]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_a_sensor_override_changes_one_value_of_the_preset():
+    from auv_env.sensing.navigation import PRESETS
+
+    sheet = _script().sensor_sheet("extreme", ["heading_std_deg=0", "usbl_rate_hz = 1"])
+    assert sheet == {**PRESETS["extreme"], "heading_std_deg": 0.0, "usbl_rate_hz": 1.0}
+    assert _script().sensor_sheet("extreme", []) == "extreme"
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    (["heading_std_deg"], "expected KEY=NUMBER"),
+    (["heading_std_deg=abc"], "expected KEY=NUMBER"),
+    (["bogus=1"], "unknown data-sheet key; known: dvl_std"),
+    (["dvl_std=-1"], "dvl_std must lie in [0, 1], got -1"),
+])
+def test_a_bad_sensor_override_is_one_line(tmp_path, capsys, overrides, message):
+    argv = ["--study", str(_study(tmp_path))] + [a for o in overrides for a in ("--sensor", o)]
+    assert _script().main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: --sensor") and message in err and "\n" not in err
+
+
+def test_an_override_reaches_the_env(tmp_path, capsys):
+    # with the USBL's and the launch fix's noise at zero and no heading or DVL noise the estimate is the truth until
+    # the dead reckoning's scale error and dropouts act: after 6 steps it is within a few millimetres
+    argv = ["--study", str(_study(tmp_path)), "--episodes", "1", "--controllers", "los-pid",
+            "--sensor", "usbl_std=0", "--sensor", "position_init_std=0", "--sensor", "heading_std_deg=0",
+            "--sensor", "heading_bias_deg=0", "--sensor", "dvl_std=0", "--sensor", "dvl_scale=0",
+            "--sensor", "dvl_dropout=0"]
+    assert _script().main(argv) == 0
+    row = capsys.readouterr().out.splitlines()[2].split()
+    assert row[0] == "los-pid" and float(row[4]) == 0.0
