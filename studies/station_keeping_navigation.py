@@ -4,18 +4,21 @@
         [--navigation extreme] [--episodes 20] [--controllers nmpc,ppo-nominal.StationKeeping.s0,...]
         [--sensor heading_std_deg=0 ...]
 
-Every controller but the oracle sees only the onboard navigation solution (:mod:`auv_env.sensing.navigation`), so it
-regulates the *estimated* pose to the target; the true distance, which scores the episode, is that plus the
-estimate's error. Which term separates two controllers says why one holds station better: holding the estimate
-tighter, or moving in a way that keeps the estimate closer to the truth (dead reckoning drifts with speed: the
-heading noise and the DVL's scale error act on the velocity, and a DVL dropout holds the last velocity). For every
-controller of the studies' StationKeeping cell under the ``--navigation`` preset (a sweep value, from the nominal
-level; run folders of learned controllers come from ``studies/train_rl_variants.py``), this runs the studies'
-episodes (seeds ``seed, seed + 1, ...``) through ``agents.evaluate.run_episodes`` and records each step the true and
-the estimated position (truth for analysis only). Per controller it prints the success rate and the medians over the
-episodes of each episode's RMS (over its second half) of: the true horizontal distance to the target, the estimated
-one (what the controller sees), the estimate's horizontal error, and the true speed over ground; then the
-Spearman correlation (scipy) over all episodes of the estimate's error with the true distance and with the speed.
+A controller that is not an oracle regulates its *estimate* of the pose to the target; the true distance, which
+scores the episode, is that plus the estimate's error. The estimates differ by controller: a policy's observation
+comes from the env's onboard navigation solution (dead reckoning blended with the USBL fixes,
+:mod:`auv_env.sensing.navigation`), the NMPC and LOS/PID act on their own EKF
+(:class:`auv_env.sensing.NavigationFilter`, which predicts with the model), the oracle on the truth. Which term
+separates two controllers says why one holds station better: holding its estimate tighter, or acting on a better
+estimate. For every controller of the studies' StationKeeping cell under the ``--navigation`` preset (a sweep value,
+from the nominal level; run folders of learned controllers come from ``studies/train_rl_variants.py``), this runs
+the studies' episodes (seeds ``seed, seed + 1, ...``) through ``agents.evaluate.run_episodes`` and records at each
+decision the true horizontal position and speed (truth for analysis only) and the position the controller acted on
+(:meth:`agents.base.PlantView.state`, read after the controller's ``predict``, before the step). Per controller it
+prints the success rate, what it acts on, and the medians over the episodes of each episode's RMS (over its second
+half) of: the true horizontal distance to the target, the estimated one (what the controller sees), the estimate's
+horizontal error, and the true speed over ground; then, over the episodes of the controllers acting on an
+estimate, the Spearman correlation (scipy) of the estimate's error with the true distance and with the speed.
 ``--sensor KEY=VALUE`` changes one data-sheet value of the preset (:data:`auv_env.sensing.navigation.PRESETS`) for
 every controller, an ablation of which sensor error does the damage.
 """
@@ -40,10 +43,14 @@ COLUMNS = ("x", "y", "x_est", "y_est", "speed")
 
 
 class NavigationLog(gym.Wrapper):
-    """Records, after each step, the plant's true horizontal position and speed and the navigation estimate's."""
+    """Records the truth and the position a controller acted on, at each step before the plant moves.
 
-    def __init__(self, env: gym.Env) -> None:
+    ``view`` is the :class:`~agents.base.PlantView` the controller's ``predict`` read (:func:`acting_view`).
+    """
+
+    def __init__(self, env: gym.Env, view: Any) -> None:
         super().__init__(env)
+        self.view = view
         self.episodes: list[list[tuple[float, ...]]] = []
         self.targets: list[tuple[float, float]] = []
 
@@ -56,13 +63,37 @@ class NavigationLog(gym.Wrapper):
         return out
 
     def step(self, action: Any) -> Any:
-        """Step, then record the true and estimated position and the true speed over ground."""
-        out = self.env.step(action)
-        plant = self.env.unwrapped
-        state, estimate = plant.state, plant.navigation_estimate
+        """Record the truth and the acted-on estimate at the decision's time, then step."""
+        state, estimate = self.env.unwrapped.state, self.view.state()
         self.episodes[-1].append((float(state[0]), float(state[1]), float(estimate[0]), float(estimate[1]),
                                   math.hypot(float(state[4]), float(state[5]))))
-        return out
+        return self.env.step(action)
+
+
+def acts_on(controller: Any, env: gym.Env) -> str:
+    """What ``controller`` acts on in ``env``.
+
+    ``"oracle"``, ``"truth"`` (navigation off), ``"EKF"`` (a model-based controller's own filter) or ``"onboard"``
+    (a policy: the env's onboard navigation solution).
+    """
+    from agents.base import Controller
+
+    if isinstance(controller, Controller):
+        return {"filter": "EKF"}.get(controller.information, controller.information)
+    return "truth" if env.unwrapped.simulation.navigation is None else "onboard"
+
+
+def acting_view(controller: Any, env: gym.Env) -> Any:
+    """The :class:`~agents.base.PlantView` whose ``state()`` is what ``controller`` acts on in ``env``.
+
+    A model-based controller's own view (its EKF's estimate with navigation on, the truth as an oracle); for a
+    trained policy a plain view of the env (the onboard navigation solution its observation is computed from).
+    """
+    from agents.base import Controller, PlantView
+
+    if isinstance(controller, Controller):
+        return controller.views[0]
+    return PlantView(env.unwrapped)
 
 
 def episode_errors(record: list[tuple[float, ...]], target: tuple[float, float]) -> dict[str, float]:
@@ -157,7 +188,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.sensor:
                 task = {**task, "env_kwargs": {**task["env_kwargs"], "navigation": navigation}}
             env, controller = build_task(task)
-            runs.append((task, NavigationLog(env), controller))
+            runs.append((task, NavigationLog(env, acting_view(controller, env)), controller))
     except (UsageError, StudyError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -165,26 +196,31 @@ def main(argv: list[str] | None = None) -> int:
     changed = "".join(f", {item}" for item in args.sensor)
     print(f"StationKeeping, navigation {args.navigation!r}{changed}, {args.episodes} episodes; medians over the "
           "episodes of second-half RMS values")
-    print(f"{'controller':32s} success  true dist (m)  estimated dist (m)  estimate error (m)  speed (m/s)")
+    print(f"{'controller':32s} success  acts on   true dist (m)  estimated dist (m)  estimate error (m)  "
+          "speed (m/s)")
     pooled = []
     for task, env, controller in runs:
+        source = acts_on(controller, env)
         rows = run_episodes(controller, env, args.episodes, task["seed"])["rows"]
         errors = [episode_errors(rec, target) for rec, target in zip(env.episodes, env.targets, strict=True)]
-        pooled += errors
+        if source in ("EKF", "onboard"):
+            pooled += errors
         med = {k: float(np.nanmedian([e[k] for e in errors])) for k in ("true", "estimated", "error", "speed")}
         success = float(np.mean([r["success"] for r in rows]))
-        print(f"{task['controller']['name']:32s} {success:6.0%}   {med['true']:12.2f}  {med['estimated']:18.2f}  "
+        print(f"{task['controller']['name']:32s} {success:6.0%}   {source:8s} {med['true']:12.2f}  "
+              f"{med['estimated']:18.2f}  "
               f"{med['error']:18.2f}  {med['speed']:11.3f}")
     table = {k: np.array([e[k] for e in pooled]) for k in ("true", "error", "speed")}
     finite = np.isfinite(table["true"]) & np.isfinite(table["error"]) & np.isfinite(table["speed"])
     if finite.sum() < 3:
-        print("Spearman rank correlation: undefined (fewer than 3 episodes)")
+        print("Spearman rank correlation: undefined (fewer than 3 episodes acting on an estimate)")
         return 0
     parts = []
     for key, label in (("true", "true distance"), ("speed", "speed")):
         rho = stats.spearmanr(table["error"][finite], table[key][finite])
         parts.append(f"with the {label} {rho.statistic:.2f} (p = {rho.pvalue:.1g})")
-    print(f"Spearman rank correlation of the estimate's error over {int(finite.sum())} episodes: {'; '.join(parts)}")
+    print(f"Spearman rank correlation of the estimate's error over {int(finite.sum())} episodes acting on an "
+          f"estimate: {'; '.join(parts)}")
     return 0
 
 

@@ -35,22 +35,45 @@ def test_an_empty_episode_has_no_errors():
 
 
 @pytest.mark.parametrize("navigation", [None, "extreme"])
-def test_the_log_records_the_truth_and_the_envs_own_estimate(navigation):
+def test_a_policy_is_logged_with_the_onboard_solution_before_each_step(navigation):
     env = auv_env.make("auv_env/StationKeeping-v2", navigation=navigation)
-    log = _script().NavigationLog(env)
+    script = _script()
+    policy = object()  # anything but a model-based controller acts on the env's onboard solution
+    log = script.NavigationLog(env, script.acting_view(policy, env))
+    assert script.acts_on(policy, env) == ("truth" if navigation is None else "onboard")
     log.reset(seed=4)
     ref = env.unwrapped.reference
     assert log.targets == [(ref["target_x"], ref["target_y"])]
     for _ in range(6):
+        state, estimate = env.unwrapped.state.copy(), env.unwrapped.navigation_estimate
         log.step(np.full(3, 0.3, dtype=np.float32))
-        state, estimate = env.unwrapped.state, env.unwrapped.navigation_estimate
         assert log.episodes[-1][-1] == pytest.approx((state[0], state[1], estimate[0], estimate[1],
                                                       math.hypot(state[4], state[5])))
-    errors = _script().episode_errors(log.episodes[0], log.targets[0])
+    errors = script.episode_errors(log.episodes[0], log.targets[0])
     if navigation is None:  # perfect navigation: the estimate is the truth
         assert errors["error"] == 0.0 and errors["estimated"] == errors["true"]
     else:  # a 3 m launch fix: the estimate starts off the truth
         assert errors["error"] > 0.1
+
+
+def test_a_model_based_controller_is_logged_with_its_own_filter():
+    env = make_env("auv_env/StationKeeping-v2", {"navigation": "extreme"}, 20)
+    controller = make_controller("pid", env)
+    script = _script()
+    assert script.acts_on(controller, env) == "EKF"
+    log = script.NavigationLog(env, script.acting_view(controller, env))
+    obs, _ = log.reset(seed=2)
+    differs = False
+    for _ in range(10):
+        action, _ = controller.predict(obs)
+        ekf, onboard = controller.views[0].filter.estimate.copy(), env.unwrapped.navigation_estimate
+        obs, *_ = log.step(action)
+        assert log.episodes[-1][-1][2:4] == pytest.approx((ekf[0], ekf[1]))
+        differs |= abs(ekf[0] - onboard[0]) > 1e-6
+    assert differs  # the EKF is not the onboard solution
+    oracle = make_controller("pid", env, oracle=True)
+    assert script.acts_on(oracle, env) == "oracle"
+    assert script.acting_view(oracle, env).state() == pytest.approx(env.unwrapped.state)
 
 
 def _study(tmp_path):
@@ -68,12 +91,13 @@ def test_the_table_has_a_row_per_controller(tmp_path, capsys):
     # the same study twice: a controller is run once, from the first file that has it
     assert _script().main(["--study", study, "--study", study, "--episodes", "2"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in lines[2:-1]] == ["los-pid", "pid-b"]
+    assert [line.split()[:3:2] for line in lines[2:-1]] == [["los-pid", "EKF"], ["pid-b", "EKF"]]
     assert lines[2].split()[1:] == lines[3].split()[1:]  # the same controller on the same episodes
     env = make_env("auv_env/StationKeeping-v2", {"navigation": "extreme"}, 6)
     rows = run_episodes(make_controller("pid", env), env, 2, 5)["rows"]
     assert lines[2].split()[1] == f"{np.mean([r['success'] for r in rows]):.0%}"
-    assert lines[-1].startswith("Spearman rank correlation of the estimate's error over 4 episodes: with the true")
+    assert lines[-1].startswith("Spearman rank correlation of the estimate's error over 4 episodes acting on an "
+                                "estimate: with the true")
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -109,12 +133,12 @@ def test_a_bad_sensor_override_is_one_line(tmp_path, capsys, overrides, message)
 
 
 def test_an_override_reaches_the_env(tmp_path, capsys):
-    # with the USBL's and the launch fix's noise at zero and no heading or DVL noise the estimate is the truth until
-    # the dead reckoning's scale error and dropouts act: after 6 steps it is within a few millimetres
+    # with no USBL, launch-fix, heading or DVL error the EKF's estimate stays within millimetres of the truth
+    # (depth and gyro noise remain)
     argv = ["--study", str(_study(tmp_path)), "--episodes", "1", "--controllers", "los-pid",
             "--sensor", "usbl_std=0", "--sensor", "position_init_std=0", "--sensor", "heading_std_deg=0",
             "--sensor", "heading_bias_deg=0", "--sensor", "dvl_std=0", "--sensor", "dvl_scale=0",
             "--sensor", "dvl_dropout=0"]
     assert _script().main(argv) == 0
     row = capsys.readouterr().out.splitlines()[2].split()
-    assert row[0] == "los-pid" and float(row[4]) == 0.0
+    assert row[:3:2] == ["los-pid", "EKF"] and float(row[5]) == 0.0
