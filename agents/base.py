@@ -203,10 +203,13 @@ class Controller:
         env: The env it drives.
         oracle: Read the true state and the plant's coefficients (a marked oracle baseline, not a fair one).
         filter_settings: Process-noise assumptions of the navigation filter
-            (:class:`auv_env.sensing.FilterSettings`; None: the defaults).
+            (:class:`auv_env.sensing.FilterSettings`, or a mapping of its fields; None: the defaults).
     """
 
     def __init__(self, env: Any, oracle: bool = False, filter_settings: Any = None) -> None:
+        from auv_env.sensing.ekf import FilterSettings
+
+        self.filter_settings = FilterSettings.resolve(filter_settings)  # checked with or without navigation
         self.views = plant_views(env, oracle=oracle)
         self.oracle = oracle
         self.simulation = self.views[0].simulation
@@ -219,7 +222,7 @@ class Controller:
 
             sim = self.simulation
             for view in self.views:  # the filter integrates like the env (sub-steps from the stiffness)
-                view.filter = NavigationFilter(navigation, self.nominal, sim.dt, sim.substeps, filter_settings)
+                view.filter = NavigationFilter(navigation, self.nominal, sim.dt, sim.substeps, self.filter_settings)
         self._last_time = [float("inf")] * len(self.views)
         for i in range(len(self.views)):
             self.reset_memory(i)

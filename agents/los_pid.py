@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -97,11 +98,13 @@ class LOSPIDController(Controller):
         zeta: Damping ratio of both loops.
         capture_radius: Station keeping switches from transit to holding inside this distance (m).
         oracle: Read the true state (a marked oracle baseline) instead of the navigation filter's estimate.
+        filter_settings: Process-noise assumptions of that filter (:class:`auv_env.sensing.FilterSettings` or a
+            mapping of its fields; None: the defaults).
     """
 
     def __init__(self, env, lookahead: float = 5.0, cruise_speed: float = 0.9, omega_heading: float | None = None,
                  zeta_heading: float = 1.5, omega_depth: float = 0.6, zeta: float = 0.9,
-                 capture_radius: float = 3.0, oracle: bool = False) -> None:
+                 capture_radius: float = 3.0, oracle: bool = False, filter_settings: Any = None) -> None:
         self.lookahead, self.cruise_speed, self.capture_radius = lookahead, cruise_speed, capture_radius
         views = plant_views(env)
         nominal, sim = views[0].nominal_coefficients, views[0].simulation
@@ -109,7 +112,7 @@ class LOSPIDController(Controller):
             top = steady_speed(nominal.X_u, nominal.X_uu, float(sim.layout.wrench_limits[0][0]))
             omega_heading = stabilising_heading_frequency(nominal, zeta_heading, top)
         self._omega = (omega_heading, zeta_heading, omega_depth, zeta)
-        super().__init__(env, oracle=oracle)
+        super().__init__(env, oracle=oracle, filter_settings=filter_settings)
 
     def reset_memory(self, index: int) -> None:
         """Fresh integrators and path segment for a new episode."""

@@ -156,6 +156,9 @@ class MPCConfig:
         estimator_gain: First-order filter gain of the disturbance estimate, in (0, 1].
         forgetting: Forgetting factor of the adaptive estimator, in (0, 1].
         solver_options: Extra options passed to the CasADi solver (IPOPT or the QP solver).
+        filter_settings: Process-noise assumptions of the navigation filter the controller runs with
+            ``navigation`` on (:class:`auv_env.sensing.FilterSettings` or a mapping of its fields; None: the
+            defaults).
     """
 
     horizon: int = 20
@@ -181,8 +184,12 @@ class MPCConfig:
     estimator_gain: float = 0.3
     forgetting: float = 0.995
     solver_options: dict[str, Any] = field(default_factory=dict)
+    filter_settings: Any = None
 
     def __post_init__(self) -> None:
+        from auv_env.sensing.ekf import FilterSettings
+
+        FilterSettings.resolve(self.filter_settings)  # a bad setting fails here, naming the field
         if isinstance(self.horizon, bool) or not (isinstance(self.horizon, int) and self.horizon >= 1):
             raise ValueError(f"horizon must be a positive integer, got {self.horizon!r}")
         if self.solver not in SOLVERS:
@@ -1245,7 +1252,7 @@ class MPCController(Controller):
                                       "fallback_safe": 0, "solve_times": [], "parameter_updates": 0}
         self._memory: dict[int, dict[str, Any]] = {}
         self.nmpc: NMPC | None = None
-        super().__init__(env, oracle=config.oracle)
+        super().__init__(env, oracle=config.oracle, filter_settings=config.filter_settings)
         self.model = coefficient_sets.resolve(config.coefficients) if config.coefficients is not None else \
             self.nominal
         self.nmpc = NMPC(self.simulation, config)

@@ -5,6 +5,7 @@ consistency (NEES against chi-square bounds).
 """
 
 import math
+import re
 
 import gymnasium as gym
 import numpy as np
@@ -296,3 +297,35 @@ def accuracy_table(perturbation=0.2, episodes=10, steps=150):
                 ("yaw rate (rad/s)", r[4], o[7], e[7])]
         for name, a, b, c in rows:
             print(f"| {level} | {name} | {a:.3g} | {b:.3g} | {c:.3g} |")
+
+
+def test_filter_settings_resolve_from_a_mapping_and_name_the_bad_field():
+    assert FilterSettings.resolve(None) == FilterSettings()
+    given = FilterSettings(sway_std=3.0)
+    assert FilterSettings.resolve(given) is given
+    resolved = FilterSettings.resolve({"velocity_noise": [0.02, 0.02, 0.01, 0.02], "sway_time": 8})
+    assert resolved == FilterSettings(velocity_noise=(0.02, 0.02, 0.01, 0.02), sway_time=8)
+    assert resolved.velocity_noise == (0.02, 0.02, 0.01, 0.02)  # a YAML list becomes the tuple
+    for bad, message in (({"bogus": 1}, "unknown key 'bogus'; known: ['velocity_noise'"),
+                         ({"velocity_noise": [1, 2]}, "velocity_noise must be 4 numbers"),
+                         ({"load_std": [1, -1, 1]}, "load_std must be non-negative finite numbers"),
+                         ({"sway_std": 0}, "sway_std must be a positive number"),
+                         ("loose", "expected a mapping of")):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            FilterSettings.resolve(bad)
+
+
+def test_controllers_run_their_filter_with_the_given_settings():
+    from agents.mpc import MPCConfig
+
+    settings = {"velocity_noise": [0.2, 0.2, 0.1, 0.2]}
+    env = gym.make(WAYPOINT, navigation="hard")
+    ctrl = LOSPIDController(env, filter_settings=settings)
+    assert ctrl.views[0].filter.settings == FilterSettings.resolve(settings)
+    assert LOSPIDController(env).views[0].filter.settings == FilterSettings()
+    # a bad setting fails at construction, with or without navigation, before any episode
+    with pytest.raises(ValueError, match="unknown key 'velocity'"):
+        LOSPIDController(gym.make(WAYPOINT), filter_settings={"velocity": 1})
+    assert MPCConfig(filter_settings=settings).filter_settings == settings
+    with pytest.raises(ValueError, match="position_noise must be 2 numbers"):
+        MPCConfig(filter_settings={"position_noise": [1.0]})

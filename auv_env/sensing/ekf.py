@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -63,14 +63,37 @@ class FilterSettings:
     sway_time: float = 5.0
 
     def __post_init__(self) -> None:
-        for key in ("velocity_noise", "position_noise", "load_walk", "load_std"):
+        for key, size in (("velocity_noise", 4), ("position_noise", 2), ("load_walk", 3), ("load_std", 3)):
             values = getattr(self, key)
-            if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values):
+            if isinstance(values, (str, bytes)) or not isinstance(values, Sequence) or len(values) != size:
+                raise ValueError(f"filter settings: {key} must be {size} numbers, got {values!r}")
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
+                       for v in values):
                 raise ValueError(f"filter settings: {key} must be non-negative finite numbers, got {values!r}")
+            object.__setattr__(self, key, tuple(float(v) for v in values))  # a YAML list is accepted
         for key in ("sway_std", "sway_time"):
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"filter settings: {key} must be a positive number, got {value!r}")
+
+    @classmethod
+    def resolve(cls, spec: Any) -> FilterSettings:
+        """Settings from None (the defaults), an instance, or a mapping of field names (e.g. a study's options).
+
+        Raises:
+            ValueError: an unknown key (the message lists the known ones) or a bad value (naming the field).
+        """
+        if spec is None:
+            return cls()
+        if isinstance(spec, cls):
+            return spec
+        if not isinstance(spec, Mapping):
+            raise ValueError(f"filter settings: expected a mapping of {[f.name for f in fields(cls)]}, got {spec!r}")
+        known = [f.name for f in fields(cls)]
+        unknown = [k for k in spec if k not in known]
+        if unknown:
+            raise ValueError(f"filter settings: unknown key {unknown[0]!r}; known: {known}")
+        return cls(**spec)
 
 
 _SUBSTEPS: dict[tuple, Any] = {}
