@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     from scipy import stats
 
     from agents.evaluate import UsageError, run_episodes
-    from agents.study.runner import build_task
+    from agents.study.runner import build_task, select_controllers
     from agents.study.spec import StudyError, load_study
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -95,14 +95,7 @@ def main(argv: list[str] | None = None) -> int:
                  and t["env_id"].split("/")[-1].startswith("StationKeeping")]
         if not tasks:
             raise UsageError(f"--scenario {args.scenario!r}: {args.study} has no StationKeeping cell at that level")
-        names = [t["controller"]["name"] for t in tasks]
-        if args.controllers is not None:
-            wanted = [n for n in args.controllers.split(",") if n]
-            unknown = [n for n in wanted if n not in names]
-            if unknown or not wanted:
-                raise UsageError(f"--controllers: {', '.join(unknown) or 'none given'}: not a controller of the "
-                                 f"study's StationKeeping cell (it has {', '.join(names)})")
-            tasks = [t for t in tasks if t["controller"]["name"] in wanted]
+        tasks = select_controllers(tasks, args.controllers, "the study's StationKeeping cell")
         # every env and controller is built before the first episode, so a bad run folder stops the script at once
         runs = []
         for task in tasks:

@@ -78,6 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     from scipy import stats
 
     from agents.evaluate import UsageError, load_user_policy, make_env, run_episodes
+    from agents.study.runner import select_controllers
     from agents.study.spec import StudyError, load_study
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -96,14 +97,7 @@ def main(argv: list[str] | None = None) -> int:
         tasks = [t for t in study.tasks() if t["controller"]["kind"] == "policy" and t["episode"] == 0
                  and t["env_id"].split("/")[-1].startswith("Waypoint")
                  and ((t["key"][2] == "nominal" and t["key"][3] == "") or t["key"][3] == "loads")]
-        names = sorted({t["controller"]["name"] for t in tasks})
-        if args.controllers is not None:
-            wanted = [n for n in args.controllers.split(",") if n]
-            unknown = sorted(set(wanted) - set(names))
-            if unknown or not wanted:
-                raise UsageError(f"--controllers: {', '.join(unknown) or 'none given'}: not a learned Waypoint "
-                                 f"controller of the study (it has {', '.join(names) or 'none'})")
-            tasks = [t for t in tasks if t["controller"]["name"] in wanted]
+        tasks = select_controllers(tasks, args.controllers, "the study's learned Waypoint controllers")
         load_cells: dict[str, int] = {}
         for t in tasks:
             if t["key"][3] == "loads":

@@ -61,7 +61,8 @@ def test_mistakes_are_one_line_with_status_2(tmp_path, capsys):
     script = _script()
     assert script.main(["--study", str(study), "--controllers", "nope"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "nope: not a learned Waypoint controller" in err and "ppo-a" in err
+    assert err.count("\n") == 1 and "ppo-a" in err
+    assert "--controllers: nope: not a controller of the study's learned Waypoint controllers" in err
     assert script.main(["--study", str(study), "--episodes", "0"]) == 2
     assert "--episodes must be at least 1" in capsys.readouterr().err
     assert script.main(["--study", str(study), "--controllers", ","]) == 2

@@ -57,6 +57,23 @@ def build_task(task: dict[str, Any], num_envs: int = 1) -> tuple[Any, Any]:
     return env, make_controller(spec["kind"], env, **spec["options"])
 
 
+def select_controllers(tasks: list[dict[str, Any]], wanted: str | None, where: str) -> list[dict[str, Any]]:
+    """The tasks of the comma-separated controller names ``wanted`` (all for None): a script's ``--controllers``.
+
+    Raises:
+        UsageError: a name that no task has, or none given; the message lists ``where``'s controllers.
+    """
+    if wanted is None:
+        return tasks
+    names = list(dict.fromkeys(t["controller"]["name"] for t in tasks))
+    picked = [n for n in wanted.split(",") if n]
+    unknown = [n for n in picked if n not in names]
+    if unknown or not picked:
+        raise UsageError(f"--controllers: {', '.join(unknown) or 'none given'}: not a controller of {where} (it has "
+                         f"{', '.join(names) or 'none'})")
+    return [t for t in tasks if t["controller"]["name"] in picked]
+
+
 def _build(task: dict[str, Any], num_envs: int = 1) -> tuple[Any, Any]:
     """The env and controller of a unit, built once per worker process and reused across episodes."""
     key = _cache_key(task, num_envs)
