@@ -103,7 +103,7 @@ def stubbed_studies(tmp_path_factory):
 
 
 def test_every_part_file_validates(stubbed_studies):
-    assert {f"mpc_vs_rl_part{k}" for k in range(1, 32)} <= set(PARTS) and len(PUBLISHED) >= 32
+    assert {f"mpc_vs_rl_part{k}" for k in range(1, 33)} <= set(PARTS) and len(PUBLISHED) >= 33
     for name in PARTS:
         study = load_study(stubbed_studies / f"{name}.yaml")
         assert study.name == name and study.episodes in (20, 100), name
