@@ -89,6 +89,9 @@ def test_full_study_validates_on_the_scripts_run_folders(tmp_path):
 
 PARTS = sorted(p.stem for p in STUDIES.glob("mpc_vs_rl_*.yaml") if p.stem != "mpc_vs_rl_quick")
 PUBLISHED = [name for name in PARTS if (STUDIES / "results" / name / "results.sqlite").exists()]
+# follow-up studies whose results are committed beside the parts (e.g. filter_velocity_noise)
+FOLLOW_UPS = sorted(p.stem for p in STUDIES.glob("*.yaml")
+                    if p.stem not in PARTS and (STUDIES / "results" / p.stem / "results.sqlite").exists())
 
 
 @pytest.fixture(scope="module")
@@ -96,20 +99,21 @@ def stubbed_studies(tmp_path_factory):
     """The study files beside stub run folders of every policy they name (the models are not committed)."""
     root = tmp_path_factory.mktemp("parts")
     (root / "studies").mkdir()
-    for name in PARTS:
+    for name in PARTS + FOLLOW_UPS:
         shutil.copy(STUDIES / f"{name}.yaml", root / "studies")
     _stub_runs(root / "runs" / "mpc_vs_rl")
     return root / "studies"
 
 
 def test_every_part_file_validates(stubbed_studies):
-    assert {f"mpc_vs_rl_part{k}" for k in range(1, 33)} <= set(PARTS) and len(PUBLISHED) >= 33
+    assert {f"mpc_vs_rl_part{k}" for k in range(1, 36)} <= set(PARTS) and len(PUBLISHED) >= 36
+    assert "filter_velocity_noise" in FOLLOW_UPS
     for name in PARTS:
         study = load_study(stubbed_studies / f"{name}.yaml")
         assert study.name == name and study.episodes in (20, 100), name
 
 
-@pytest.mark.parametrize("name", PUBLISHED)
+@pytest.mark.parametrize("name", PUBLISHED + FOLLOW_UPS)
 def test_a_published_part_is_its_study_file_complete(stubbed_studies, name):
     # the committed database was produced by the committed file (same hash: `--resume` continues it, and the
     # README's commands reproduce it) and holds every episode the file asks for
