@@ -1,7 +1,8 @@
 # Part 37 of the MPC-vs-RL study (studies/mpc_vs_rl.yaml): PathFollowing-v1, SAC trained on the moderate level's
 # distribution (part 32's five 300k-step runs, loaded by their best models) on PathFollowing's remaining one-stressor
 # cells - a Gauss-Markov current of 0.2 and 0.4 m/s, coefficient mismatch k = 2 and 3, unknown loads of 15 % -, each
-# from the nominal level. With parts 29 and 32 this puts SAC on `moderate` on every PathFollowing cell of the study.
+# from the nominal level. With parts 29 and 32 this puts SAC on `moderate` on every PathFollowing cell of the study but
+# the 30 % loads.
 # Part 16 ran PPO on these cells with part 12's policies, which were not kept; part 21 retrained them (nominal, +/-20 %,
 # on `moderate`, frame-stacked on `moderate`), and they run here too, so every SAC policy has its same-session PPO
 # twin; 25 policies x 5 cells x 100 episodes = 12,500 episodes. The model-based controllers ran the same episodes in
