@@ -430,6 +430,11 @@ def _stop_runs(active: list[tuple[Run, subprocess.Popen, Any, float]]) -> None:
         log.close()
 
 
+def _taken(run: Run) -> bool:
+    """A run planned as new whose folder has filled since: another launcher or train.py is training it."""
+    return run.action == "new" and run.folder.is_dir() and any(run.folder.iterdir())
+
+
 def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
     """Run the planned train.py processes, ``jobs`` at a time; returns the exit status."""
     todo = [r for r in runs if r.action != "skip"]
@@ -445,6 +450,10 @@ def execute(runs: list[Run], jobs: int, log_dir: Path) -> int:
         while queue or active:
             while queue and len(active) < jobs:
                 run = queue.pop(0)
+                if _taken(run):
+                    print(f"skip   {_display(run.folder)} (another process started it after this launcher planned "
+                          "it; --resume continues it once that one stops)", flush=True)
+                    continue
                 log = (log_dir / f"{run.variant}_{env_name(run.env_id)}_seed{run.seed}.log").open("a")
                 log.write(f"\n$ {shown_command(run)}\n")
                 log.flush()

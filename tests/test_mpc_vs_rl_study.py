@@ -289,6 +289,24 @@ def test_ray_backend_runs_each_command_as_a_task(tmp_path, capsys, monkeypatch):
         assert f"--seed {seed}" in log and f"trained {seed}" in log
 
 
+def test_a_run_another_process_started_after_planning_is_skipped(tmp_path, capsys, monkeypatch):
+    # seed 0's stand-in starts seed 1's folder, as a second launcher would while this one waits for a free job
+    taken = script.run_folder(tmp_path, "sac", "auv_env/Waypoint-v1", 1)
+
+    def stand_in(run):
+        code = (f"import pathlib; p = pathlib.Path({str(taken)!r}); p.mkdir(parents=True); "
+                "(p / 'meta.json').write_text('theirs')")
+        return [sys.executable, "-c", code if run.seed == 0 else "raise SystemExit(3)"]
+
+    monkeypatch.setattr(script, "command", stand_in)
+    code, out, err = _run_script(["--variants", "sac", "--envs", "Waypoint", "--seeds", "0-1", "--root", tmp_path,
+                                  "--jobs", "1"], capsys)
+    assert code == 0 and not err, err
+    assert out.count("start ") == 1 and f"skip   {script._display(taken)}" in out
+    assert (taken / "meta.json").read_text() == "theirs"  # the other process's run is untouched
+    assert not (tmp_path / "logs" / "sac_Waypoint-v1_seed1.log").exists()  # nothing was started for it
+
+
 def test_an_interrupt_reaches_each_run_once(tmp_path, capsys, monkeypatch):
     # stand-in runs that note their session and every SIGINT, and exit (as train.py does, after saving) on the first
     def stand_in(run):
