@@ -1,6 +1,7 @@
 """Robustness curves of the MPC-vs-RL study across its parts: each family's success over each numeric sweep, per task.
 
-    python studies/robustness_curves.py [--parts 10-46] [--out studies/results/robustness_curves.png]
+    python studies/robustness_curves.py [--parts 10-46] [--out studies/results/robustness_curves.png] \
+        > studies/results/robustness_curves.md
 
 The study ran in parts (README), so one curve needs cells from several of them. This reads the committed databases of
 the parts ``--parts`` names (read only) and keeps each (controller, task, cell, episode) from the latest part that ran
@@ -48,6 +49,13 @@ def parse_parts(text: str) -> list[int]:
         low = int(match.group(1))
         parts.update(range(low, int(match.group(2) or low) + 1))
     return sorted(parts)
+
+
+def committed_parts(first: int, results: Path = RESULTS) -> list[int]:
+    """The part numbers >= ``first`` that have a committed database, ascending."""
+    databases = results.glob("mpc_vs_rl_part*/results.sqlite")
+    found = (re.fullmatch(r"mpc_vs_rl_part(\d+)", p.parent.name) for p in databases)
+    return sorted(k for m in found if m and (k := int(m.group(1))) >= first)
 
 
 def family(controller: str) -> str:
@@ -183,7 +191,9 @@ def plot(data: dict[tuple, dict[str, list]], path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Read the parts, print the tables, write the figure."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--parts", default="10-46", help="part numbers, e.g. 10-46 or 10,12,20-25 (default 10-46)")
+    parser.add_argument("--parts", default=None,
+                        help="part numbers, e.g. 10-46 or 10,12,20-25 (default: every committed part from 10 on, the "
+                             "parts at 100 episodes per cell)")
     parser.add_argument("--out", default=str(RESULTS / "robustness_curves.png"), help="the figure (PNG)")
     parser.add_argument("--min-episodes", type=int, default=100, help="episodes a cell needs (default 100)")
     args = parser.parse_args(argv)
@@ -193,7 +203,8 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.out)
         if out.suffix.lower() != ".png" or not out.parent.is_dir():
             raise ValueError(f"--out {args.out}: needs a .png path in an existing folder")
-        data = curves(load_outcomes(parse_parts(args.parts)), args.min_episodes)
+        parts = parse_parts(args.parts) if args.parts is not None else committed_parts(10)
+        data = curves(load_outcomes(parts), args.min_episodes)
         if not data:
             raise ValueError(f"--parts {args.parts}: no sweep cell with {args.min_episodes} episodes in those parts")
     except ValueError as exc:

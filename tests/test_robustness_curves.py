@@ -35,6 +35,11 @@ def _stored(part, controller, stressor, value):
                                  "value = ?", (controller, stressor, value)))
 
 
+def test_the_default_parts_are_every_committed_part_from_10():
+    parts = _script().committed_parts(10)
+    assert parts[0] == 10 and parts == list(range(10, parts[-1] + 1)) and parts[-1] >= 46
+
+
 def test_the_latest_part_wins():
     # part 32 continued part 29's SAC runs and reran their cells under the same names
     outcomes = _script().load_outcomes([29, 32])
