@@ -1,5 +1,5 @@
 # Part 46 of the MPC-vs-RL study (studies/mpc_vs_rl.yaml): Waypoint-v1 in a Gauss-Markov current of 0.8 m/s, the top
-# of the study's current sweep, which no Waypoint part had run at 100 episodes (part 6 ran it at 20), from the nominal
+# of the study's current sweep, which no Waypoint part had run (part 6's sweep stopped at 0.6 m/s), from the nominal
 # level, for the model-based controllers of part 31 (the NMPC with the nominal model, the offset-free NMPC with the
 # four-axis disturbance estimate, the oracle NMPC with the true plant, LOS/PID) and every Waypoint policy family of the
 # study: part 35's PPO trained on the nominal plant and with +/-20 % coefficient randomisation, part 27's PPO on the
