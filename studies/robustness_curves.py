@@ -1,6 +1,6 @@
 """Robustness curves of the MPC-vs-RL study across its parts: each family's success over each numeric sweep, per task.
 
-    python studies/robustness_curves.py [--parts 10-46] [--out studies/results/robustness_curves.png] \
+    python studies/robustness_curves.py [--parts 10-47] [--out studies/results/robustness_curves.png] \
         > studies/results/robustness_curves.md
 
 The study ran in parts (README), so one curve needs cells from several of them. This reads the committed databases of

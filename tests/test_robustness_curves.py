@@ -37,7 +37,7 @@ def _stored(part, controller, stressor, value):
 
 def test_the_default_parts_are_every_committed_part_from_10():
     parts = _script().committed_parts(10)
-    assert parts[0] == 10 and parts == list(range(10, parts[-1] + 1)) and parts[-1] >= 46
+    assert parts[0] == 10 and parts == list(range(10, parts[-1] + 1)) and parts[-1] >= 47
 
 
 def test_the_latest_part_wins():
@@ -75,7 +75,7 @@ def test_the_committed_table_is_the_scripts_current_output(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("args", "message"), [
-    (["--parts", "47"], "error: --parts: part 47 has no database"),
+    (["--parts", "999"], "error: --parts: part 999 has no database"),
     (["--parts", "x"], "error: --parts: 'x' is not a part number"),
     (["--min-episodes", "0"], "error: --min-episodes must be at least 1"),
     (["--out", "nowhere/x.png"], "error: --out nowhere/x.png: needs a .png path"),
