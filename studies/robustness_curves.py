@@ -58,11 +58,6 @@ def committed_parts(first: int, results: Path = RESULTS) -> list[int]:
     return sorted(k for m in found if m and (k := int(m.group(1))) >= first)
 
 
-def family(controller: str) -> str:
-    """``ppo-moderate.PathFollowing.s3`` -> ``ppo-moderate``; a model-based controller is its own family."""
-    return controller.split(".", 1)[0]
-
-
 def load_outcomes(parts: list[int], results: Path = RESULTS) -> dict[tuple, float]:
     """(controller, task, stressor, value, episode) -> success, the latest part winning.
 
@@ -84,7 +79,7 @@ def load_outcomes(parts: list[int], results: Path = RESULTS) -> dict[tuple, floa
 
 def curves(outcomes: dict[tuple, float], min_episodes: int) -> dict[tuple, dict[str, list[tuple[float, dict]]]]:
     """(task, stressor) -> family -> [(value, {"success", "low", "high", "seeds"})] over the values with data."""
-    from agents.study.report import wilson
+    from agents.study.report import family, wilson
 
     cells: dict[tuple, list[float]] = defaultdict(list)
     for (controller, task, stressor, value, _), success in outcomes.items():
