@@ -110,6 +110,7 @@ def curves(outcomes: dict[tuple, float], min_episodes: int) -> dict[tuple, dict[
                     else:
                         low, high = min(seeds), max(seeds)
                     points.append((x, {"success": rate, "low": low, "high": high, "seeds": len(members)}))
+                # a curve needs a swept value (not only the nominal level's zero point) and two points for a line
                 if len([x for x, _ in points if x != zero]) >= 1 and len(points) >= 2:
                     out[(task, stressor)][name] = points
     return out
