@@ -57,7 +57,7 @@ def test_the_readme_gives_the_committed_parts_size():
     script = _script()
     counts = script.count_episodes(script.committed_parts(1))
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    found = re.search(r"— ([\d,]+) episodes in all \(([\d,]+)\s+distinct", readme)
+    found = re.search(r"—\s+([\d,]+) episodes in all \(([\d,]+)\s+distinct", readme)
     assert found, "README: the study's size ('N episodes in all (M distinct') is missing"
     stated = int(found.group(1).replace(",", "")), int(found.group(2).replace(",", ""))
     assert stated == (counts.total, counts.distinct), (
