@@ -106,7 +106,7 @@ def stubbed_studies(tmp_path_factory):
 
 
 def test_every_part_file_validates(stubbed_studies):
-    assert {f"mpc_vs_rl_part{k}" for k in range(1, 59)} <= set(PARTS) and len(PUBLISHED) >= 58
+    assert {f"mpc_vs_rl_part{k}" for k in range(1, 60)} <= set(PARTS) and len(PUBLISHED) >= 59
     assert "filter_velocity_noise" in FOLLOW_UPS
     for name in PARTS:
         study = load_study(stubbed_studies / f"{name}.yaml")
@@ -125,6 +125,54 @@ def test_a_published_part_is_its_study_file_complete(stubbed_studies, name):
         keys = set(conn.execute("SELECT controller, env, scenario, stressor, value, episode FROM episodes"))
     assert meta["hash"] == study.hash and meta["name"] == name
     assert keys == {tuple(t["key"]) for t in study.tasks()}
+
+
+# the sweeps' zero points that leave the plant as `nominal` has it: the same episodes, not new cells
+NOMINAL_ZERO_POINTS = {("mismatch", "1.0"), ("loads", "0.0"), ("navigation", '"perfect"')}
+
+
+def _episode_rows(name):
+    import sqlite3
+
+    with sqlite3.connect(f"file:{STUDIES / 'results' / name / 'results.sqlite'}?mode=ro", uri=True) as conn:
+        return {row[:6]: row[6:] for row in conn.execute(
+            "SELECT controller, env, scenario, stressor, value, episode, success, return FROM episodes")}
+
+
+def test_sweep_zero_points_repeat_nominal_except_the_zero_mean_current():
+    # parts 1-9 ran both `nominal` and the zero points: k = 1, no load and perfect navigation give nominal's
+    # episodes exactly; a Gauss-Markov current of mean 0 m/s still fluctuates, so it is a cell of its own
+    same, differ = {}, {}
+    for name in (f"mpc_vs_rl_part{k}" for k in range(1, 10)):
+        rows = _episode_rows(name)
+        for (ctrl, env, scenario, stressor, value, episode), (success, ret) in rows.items():
+            nominal = rows.get((ctrl, env, scenario, "", "", episode))
+            if stressor and nominal is not None:
+                equal = nominal[0] == success and abs(nominal[1] - ret) <= 1e-6 * max(abs(nominal[1]), 1.0)
+                (same if equal else differ).setdefault((stressor, value), 0)
+                (same if equal else differ)[(stressor, value)] += 1
+    for point in NOMINAL_ZERO_POINTS:
+        assert same.get(point, 0) >= 500 and point not in differ, point
+    zero_current = ("current.mean_speed", "0.0")
+    assert differ.get(zero_current, 0) >= 1000 and zero_current not in same
+
+
+def test_every_cell_of_the_full_study_ran_at_100_episodes(stubbed_studies):
+    # the README's claim: the parts together cover every (controller, task, cell, episode) of the full grid
+    shutil.copy(STUDIES / "mpc_vs_rl.yaml", stubbed_studies)
+    full = load_study(stubbed_studies / "mpc_vs_rl.yaml")
+    wanted = set()
+    for task in full.tasks():
+        ctrl, env, scenario, stressor, value, episode = task["key"]
+        if (stressor, value) in NOMINAL_ZERO_POINTS:
+            stressor = value = ""
+        wanted.add((ctrl, env, scenario, stressor, value, episode))
+    ran = set()
+    for name in PUBLISHED:
+        if load_study(stubbed_studies / f"{name}.yaml").episodes == 100:
+            ran |= _episode_rows(name).keys()
+    missing = wanted - ran
+    assert not missing, f"{len(missing)} episodes of the full study never ran at 100 episodes, e.g. {min(missing)}"
 
 
 def test_full_study_names_the_missing_run_folder():
