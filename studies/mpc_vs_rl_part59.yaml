@@ -1,8 +1,8 @@
 # Part 59 of the MPC-vs-RL study (studies/mpc_vs_rl.yaml): the current sweep's zero point - a Gauss-Markov current
-# of mean speed 0 m/s (zero-mean fluctuations, the sweep's base `speed_bounds: [0.0, 0.9]`) - on all four tasks, for
+# of mean speed 0 m/s (the sweep's base `speed_bounds: [0.0, 0.9]`; the speed, clipped at 0, runs at a few cm/s) - on all four tasks, for
 # every controller of the full study: the four model-based controllers and the 140 policies (7 variants x 4 tasks x 5
 # training seeds, each on its own task). Unlike the other sweeps' zero points (k = 1, no load, perfect navigation),
-# which repeat `nominal` episode for episode, this cell is not `nominal` (parts 1, 5, 6, 8 and 9 ran it at 20
+# which repeat `nominal` episode for episode, this cell is not `nominal` (parts 1, 2, 5, 6, 8 and 9 ran it at 20
 # episodes; none of their episodes repeats `nominal`), and no part had run it at 100 episodes. 4 x (4 + 35) x 100 =
 # 15,600 episodes. Episode i of every cell uses seed i, as in the other parts.
 #

@@ -139,9 +139,10 @@ def _episode_rows(name):
             "SELECT controller, env, scenario, stressor, value, episode, success, return FROM episodes")}
 
 
-def test_sweep_zero_points_repeat_nominal_except_the_zero_mean_current():
+def test_sweep_zero_points_repeat_nominal_except_the_current_at_0_m_s():
     # parts 1-9 ran both `nominal` and the zero points: k = 1, no load and perfect navigation give nominal's
-    # episodes exactly; a Gauss-Markov current of mean 0 m/s still fluctuates, so it is a cell of its own
+    # episodes exactly; a Gauss-Markov current of mean speed 0 m/s, its speed clipped at 0, still runs at a few
+    # cm/s, so it is a cell of its own
     same, differ = {}, {}
     for name in (f"mpc_vs_rl_part{k}" for k in range(1, 10)):
         rows = _episode_rows(name)
