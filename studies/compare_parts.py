@@ -18,10 +18,12 @@ a sweep point. ``--cells`` keeps the cells whose label contains one of its comma
   rates, McNemar's exact test (``n10:n01``: episodes only A / only B succeeds, two-sided binomial p) and P(closer)
   (the probability that A's metric is below B's on an episode, ties one half) — and Mann-Whitney's two-sided test
   of the seeds' success rates (the families as samples of seeds).
-* ``controllers A B``: McNemar and P(closer) with a 95 % percentile-bootstrap interval over the episodes.
+* ``controllers A B``: McNemar and P(closer) with a 95 % percentile-bootstrap interval over the episodes
+  (``agents.study.report.bootstrap_ci``).
 
-P(closer) uses the episodes where both controllers have the metric. A user mistake prints one ``error:`` line and
-exits with status 2.
+P(closer) uses the episodes where both controllers have the metric (the RMS errors are recorded for every episode,
+a time to goal only for successes). Mann-Whitney over 5 seeds against 5 cannot go below p = 0.0079. A user mistake
+prints one ``error:`` line and exits with status 2.
 """
 
 from __future__ import annotations
@@ -36,12 +38,13 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from agents.study.report import family
+from agents.study.report import bootstrap_ci, family
+from auv_env.scenarios.levels import LEVELS
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from robustness_curves import RESULTS, committed_parts, parse_parts
+from robustness_curves import RESULTS, TASKS, committed_parts, parse_parts
 
-LEVELS = ("nominal", "moderate", "hard", "extreme")
+N_RESAMPLES = 2000
 #: (controller, cell) -> {episode: (success, metric or None)}
 Rows = dict[tuple[str, str], dict[int, tuple[float, float | None]]]
 
@@ -62,20 +65,27 @@ def _cell_order(cell: str) -> tuple:
 
 
 def load_rows(parts: list[int], env: str, metric: str, results: Path = RESULTS) -> Rows:
-    """The episodes of task ``env`` (a prefix of the env id, e.g. ``PathFollowing``), the latest part winning."""
+    """The episodes of task ``env`` (e.g. ``PathFollowing``, any version), the latest part winning.
+
+    Raises:
+        ValueError: ``env`` is not a task, a part has no database, or ``metric`` is a non-numeric column.
+    """
+    if env not in TASKS:
+        raise ValueError(f"--env: {env!r} is not a task; choose from {', '.join(TASKS)}")
     rows: Rows = {}
     for part in parts:
         database = results / f"mpc_vs_rl_part{part}" / "results.sqlite"
         if not database.is_file():
             raise ValueError(f"--parts: part {part} has no database ({database})")
         with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as conn:
-            columns = {row[1] for row in conn.execute("PRAGMA table_info(episodes)")}
+            columns = {row[1]: row[2].upper() for row in conn.execute("PRAGMA table_info(episodes)")}
+            if columns.get(metric, "REAL") not in ("REAL", "INTEGER"):
+                raise ValueError(f"--metric: {metric!r} is a {columns[metric]} column, not a measure")
             # a metric another task records is absent from a part that ran only this one: read it as missing
             selected = f'"{metric}"' if metric in columns else "NULL"
-            for controller, env_name, scenario, stressor, value, episode, success, measured in conn.execute(
-                    f"SELECT controller, env, scenario, stressor, value, episode, success, {selected} "
-                    "FROM episodes WHERE env LIKE ?", (f"{env}%",)):
-                del env_name
+            for controller, scenario, stressor, value, episode, success, measured in conn.execute(
+                    f"SELECT controller, scenario, stressor, value, episode, success, {selected} "
+                    "FROM episodes WHERE env LIKE ?", (f"{env}-v%",)):
                 rows.setdefault((controller, cell_label(scenario, stressor, value)), {})[episode] = (success, measured)
     return rows
 
@@ -104,15 +114,6 @@ def closer(a: dict, b: dict) -> np.ndarray:
     pairs = [(a[e][1], b[e][1]) for e in sorted(a.keys() & b.keys())
              if a[e][1] is not None and b[e][1] is not None]
     return np.array([1.0 if x < y else 0.5 if x == y else 0.0 for x, y in pairs])
-
-
-def bootstrap_interval(x: np.ndarray, n_resamples: int = 2000) -> tuple[float, float]:
-    """95 % percentile-bootstrap interval of the mean of ``x`` (NaN for fewer than two values)."""
-    if x.size < 2:
-        return (float("nan"), float("nan"))
-    res = stats.bootstrap((x,), np.mean, n_resamples=n_resamples, method="percentile",
-                          rng=np.random.default_rng(0))
-    return (float(res.confidence_interval.low), float(res.confidence_interval.high))
 
 
 def _rate(episodes: dict) -> float:
@@ -193,7 +194,7 @@ def compare_controllers(rows: Rows, cells: list[str], a: str, b: str) -> str:
             continue
         n10, n01, p = mcnemar(ea, eb)
         share = closer(ea, eb)
-        low, high = bootstrap_interval(share)
+        low, high = bootstrap_ci([share], np.mean, N_RESAMPLES)
         point = share.mean() if share.size else float("nan")
         lines.append(f"| {cell} | {100 * _rate(ea):.0f} / {100 * _rate(eb):.0f} % | {n10}:{n01} | {p:.2g} | "
                      f"{point:.2f} ({low:.2f}–{high:.2f}) |")
@@ -206,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("mode", choices=("table", "families", "controllers"))
     parser.add_argument("names", nargs="*", help="two families (families) or two controllers (controllers)")
-    parser.add_argument("--env", required=True, help="task, a prefix of the env id (e.g. PathFollowing)")
+    parser.add_argument("--env", required=True, help=f"task, one of {', '.join(TASKS)}")
     parser.add_argument("--metric", required=True, help="an episode column, e.g. rms_cross_track or rms_distance")
     parser.add_argument("--parts", default=None, help="e.g. 10-59 or 12,13,58 (default: every part from 10)")
     parser.add_argument("--cells", default="", help="comma-separated pieces of cell labels to keep")
@@ -218,10 +219,12 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"{args.mode} takes two names, got {len(args.names)}")
         if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", args.metric):
             raise ValueError(f"--metric: {args.metric!r} is not a column name")
-        parts = parse_parts(args.parts) if args.parts else committed_parts(10)
+        parts = parse_parts(args.parts) if args.parts is not None else committed_parts(10)
+        if not parts:
+            raise ValueError(f"no committed part databases under {RESULTS}")
         rows = load_rows(parts, args.env, args.metric)
         if not rows:
-            raise ValueError(f"--env: no episodes of {args.env!r} in parts {parts[0]}-{parts[-1]}")
+            raise ValueError(f"--env: no episodes of {args.env!r} in the parts given")
         if all(v[1] is None for episodes in rows.values() for v in episodes.values()):
             raise ValueError(f"--metric: {args.metric!r} is not recorded for {args.env!r} in these parts")
         known = {c for c, _ in rows}
