@@ -59,8 +59,8 @@ def _cell_order(cell: str) -> tuple:
     stressor, _, value = point.partition("=")
     try:
         number: float = float(value)
-    except ValueError:
-        number = float("nan")
+    except ValueError:  # a preset name: after the numbers, by name (NaN would not order)
+        number = float("inf")
     return (bool(point), LEVELS.index(level) if level in LEVELS else len(LEVELS), stressor, number, value)
 
 
