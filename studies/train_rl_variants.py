@@ -79,6 +79,18 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
             {"scenario": "moderate", **_NOMINAL}, 300_000, "sac-moderate",
             "SAC on the moderate level's distribution (the same as ppo_moderate's)"),
 )}
+#: Follow-up variants: trained and scored by their own study parts, not part of the full study's grid
+#: (``--variants`` names them; the default and ``--print-study``'s "all" are the study's seven).
+_CURRICULUM = [{"env_kwargs": {"perturbation": 0.2}, "until": 50_000}, {"level": "moderate"}]
+FOLLOW_UP_VARIANTS: dict[str, Variant] = {v.name: v for v in (
+    Variant("sac_curriculum", "sac",
+            ("--randomization", "null", "--hp",
+             "curriculum=[{env_kwargs: {perturbation: 0.2}, until: 50000}, {level: moderate}]"),
+            dict(_NOMINAL), 300_000, "sac-curriculum",
+            "SAC on a two-stage curriculum: +/-20 % coefficient randomisation for the first 50k steps, then the "
+            "moderate level's distribution (evaluated on moderate throughout)", {"curriculum": _CURRICULUM}),
+)}
+ALL_VARIANTS: dict[str, Variant] = {**VARIANTS, **FOLLOW_UP_VARIANTS}
 #: Pairs for the study's probability of improvement (same task, same training seed); SAC against PPO on the same
 #: training distribution (+/-20 % coefficients, or the moderate level) compares the algorithms, each at its own
 #: budget (the variants' timesteps).
@@ -115,7 +127,7 @@ def run_folder(root: Path, variant: str, env_id: str, seed: int) -> Path:
 
 def controller_name(variant: str, env_id: str, seed: int) -> str:
     """The study's controller name of one run, e.g. ``ppo-rand.StationKeeping.s0``."""
-    return f"{VARIANTS[variant].label}.{env_name(env_id).split('-v')[0]}.s{seed}"
+    return f"{ALL_VARIANTS[variant].label}.{env_name(env_id).split('-v')[0]}.s{seed}"
 
 
 # -- argument parsing -----------------------------------------------------------------------------------------
@@ -128,7 +140,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The command-line options."""
     p = _Parser(prog="python studies/train_rl_variants.py", description=__doc__,
                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--variants", default=",".join(VARIANTS), help=f"comma-separated, of {list(VARIANTS)} (default all)")
+    p.add_argument("--variants", default=",".join(VARIANTS),
+                   help=f"comma-separated, of {list(ALL_VARIANTS)} (default: the study's {len(VARIANTS)}; "
+                   f"{', '.join(FOLLOW_UP_VARIANTS)} only when named)")
     p.add_argument("--envs", default="all", help="tasks (Waypoint, auv_env/Waypoint-v1, ...; default all)")
     p.add_argument("--seeds", default="0-4", help="training seeds: a list and/or ranges, e.g. 0,1 or 0-4 (default 0-4)")
     p.add_argument("--timesteps", help="training steps of every run (default: 2,000,000 PPO, 300,000 SAC)")
@@ -182,10 +196,10 @@ def parse_variants(text: str) -> tuple[str, ...]:
     """Comma-separated variant names, each known."""
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
-        raise UsageError(f"--variants: empty; choose from {list(VARIANTS)}")
+        raise UsageError(f"--variants: empty; choose from {list(ALL_VARIANTS)}")
     for name in names:
-        if name not in VARIANTS:
-            raise UsageError(f"--variants: unknown variant {name!r}; choose from {list(VARIANTS)}")
+        if name not in ALL_VARIANTS:
+            raise UsageError(f"--variants: unknown variant {name!r}; choose from {list(ALL_VARIANTS)}")
     if len(set(names)) != len(names):
         raise UsageError(f"--variants: a variant repeats in {text!r}")
     return tuple(names)
@@ -247,7 +261,7 @@ def plan_runs(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple[int
     runs = []
     checked: set[Any] = set()
     for variant_name in variants:
-        variant = VARIANTS[variant_name]
+        variant = ALL_VARIANTS[variant_name]
         steps = timesteps or variant.timesteps
         for env_id in envs:
             for seed in seeds:
@@ -314,7 +328,7 @@ def study_entries(variants: tuple[str, ...], envs: tuple[str, ...], seeds: tuple
     """YAML lines of the study's policy controllers (one per run folder) and its compare pairs."""
     lines = ["controllers:"]
     for variant in variants:
-        lines.append(f"  # {variant}: {VARIANTS[variant].description}")
+        lines.append(f"  # {variant}: {ALL_VARIANTS[variant].description}")
         for env_id in envs:
             for seed in seeds:
                 path = os.path.relpath(run_folder(root, variant, env_id, seed).resolve(), study_dir.resolve())

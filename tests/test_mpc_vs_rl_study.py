@@ -34,7 +34,7 @@ script = _load_script()
 
 def _stub_runs(root):
     """Every run folder the script plans, as validation sees one (config.yaml + a model file; nothing trained)."""
-    for variant in script.VARIANTS.values():
+    for variant in script.ALL_VARIANTS.values():
         for env_id in ENV_IDS:
             for seed in script.SEEDS:
                 folder = script.run_folder(root, variant.name, env_id, seed)
@@ -226,6 +226,49 @@ def test_dry_run_lists_every_training_command(tmp_path, capsys, monkeypatch):
     assert [a[a.index("--algo") + 1] for a in argv] == ["sac"] * 4 + ["recurrent_ppo"] * 4
     assert {a[a.index("--timesteps") + 1] for a in argv} == {"1000"}
     assert {a[a.index("--seed") + 1] for a in argv} == {"1", "2"}
+
+
+def test_follow_up_variants_run_only_when_named(tmp_path, capsys, monkeypatch):
+    # sac_curriculum trains for its own part; the default and the full study are the study's seven variants
+    assert set(script.FOLLOW_UP_VARIANTS).isdisjoint(script.VARIANTS)
+    assert set(script.ALL_VARIANTS) == set(script.VARIANTS) | set(script.FOLLOW_UP_VARIANTS)
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = _run_script(["--dry-run", "--root", "r"], capsys)
+    assert code == 0 and "sac_curriculum" not in out
+    code, out, err = _run_script(["--dry-run", "--root", "r", "--variants", "sac_curriculum", "--envs",
+                                  "PathFollowing"], capsys)
+    assert code == 0, err
+    lines = [shlex.split(line) for line in out.splitlines()]
+    assert len(lines) == 5 and not (tmp_path / "r").exists()
+    for seed, argv in enumerate(lines):
+        opt = dict(zip(argv[2::2], argv[3::2]))
+        assert opt["--algo"] == "sac" and opt["--timesteps"] == "300000" and opt["--randomization"] == "null"
+        assert opt["--run-dir"] == f"r/sac_curriculum/PathFollowing-v1/seed{seed}"
+        # the --hp text train.py parses is the curriculum plan_run checked
+        key, _, value = opt["--hp"].partition("=")
+        assert key == "curriculum" and yaml.safe_load(value) == script.FOLLOW_UP_VARIANTS[
+            "sac_curriculum"].overrides["curriculum"]
+    stages = script.FOLLOW_UP_VARIANTS["sac_curriculum"].overrides["curriculum"]
+    assert stages[0] == {"env_kwargs": {"perturbation": 0.2}, "until": 50_000} and stages[-1] == {"level": "moderate"}
+    code, out, _ = _run_script(["--print-study", "--root", "r", "--variants", "sac_curriculum", "--envs",
+                                "PathFollowing", "--seeds", "3"], capsys)
+    entries = yaml.safe_load(out)
+    assert code == 0 and [c["name"] for c in entries["controllers"]] == ["sac-curriculum.PathFollowing.s3"]
+
+
+def test_a_curriculum_run_evaluates_on_its_last_stage(tmp_path):
+    # the study scores a curriculum run on the level it was trained towards (moderate), not on its first stage
+    from agents.runs import run_environment
+
+    folder = tmp_path / "run"
+    folder.mkdir()
+    variant = script.FOLLOW_UP_VARIANTS["sac_curriculum"]
+    hyper = {"env_kwargs": dict(variant.env_overrides), **variant.overrides}
+    (folder / "config.yaml").write_text(yaml.safe_dump({"algorithm": "sac", "env_id": "auv_env/PathFollowing-v1",
+                                                        "seed": 0, "hyperparameters": hyper}))
+    env_id, kwargs = run_environment(folder)
+    assert env_id == "auv_env/PathFollowing-v1"
+    assert kwargs == {"randomization": None, "perturbation": None, "scenario": "moderate"}
 
 
 @pytest.mark.parametrize("args, named", [
