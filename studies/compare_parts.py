@@ -1,6 +1,6 @@
 """Compare controllers across the MPC-vs-RL study's parts: the README's cross-part tables and paired statistics.
 
-    python studies/compare_parts.py table --env PathFollowing --metric rms_cross_track [--parts 10-59]
+    python studies/compare_parts.py table --env PathFollowing --metric rms_cross_track [--parts 10-60]
     python studies/compare_parts.py families sac sac-moderate --env PathFollowing --metric rms_cross_track
     python studies/compare_parts.py controllers sac.PathFollowing.s0 los-pid --env PathFollowing \
         --metric rms_cross_track

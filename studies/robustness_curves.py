@@ -36,7 +36,8 @@ MODEL_BASED = ("nmpc", "nmpc-offset-free", "nmpc-offset-free-4dof", "nmpc-oracle
 #: fixed colours, so that a family looks the same in every panel and every run of the script (others: tab20)
 COLOURS = {"los-pid": "black", "nmpc": "tab:blue", "nmpc-offset-free": "tab:cyan", "nmpc-offset-free-4dof": "navy",
            "nmpc-oracle": "tab:gray", "ppo-nominal": "tab:orange", "ppo-rand": "tab:purple", "ppo-moderate": "tab:red",
-           "ppo-stack": "tab:pink", "ppo-memory": "tab:green", "sac": "tab:brown", "sac-moderate": "tab:olive"}
+           "ppo-stack": "tab:pink", "ppo-memory": "tab:green", "sac": "tab:brown", "sac-moderate": "tab:olive",
+           "sac-curriculum": "gold"}
 
 
 def parse_parts(text: str) -> list[int]:

@@ -106,7 +106,7 @@ def stubbed_studies(tmp_path_factory):
 
 
 def test_every_part_file_validates(stubbed_studies):
-    assert {f"mpc_vs_rl_part{k}" for k in range(1, 60)} <= set(PARTS) and len(PUBLISHED) >= 59
+    assert {f"mpc_vs_rl_part{k}" for k in range(1, 61)} <= set(PARTS) and len(PUBLISHED) >= 60
     assert "filter_velocity_noise" in FOLLOW_UPS
     for name in PARTS:
         study = load_study(stubbed_studies / f"{name}.yaml")

@@ -37,7 +37,7 @@ def _stored(part, controller, stressor, value):
 
 def test_the_default_parts_are_every_committed_part_from_10():
     parts = _script().committed_parts(10)
-    assert parts[0] == 10 and parts == list(range(10, parts[-1] + 1)) and parts[-1] >= 59
+    assert parts[0] == 10 and parts == list(range(10, parts[-1] + 1)) and parts[-1] >= 60
 
 
 def test_the_latest_part_wins():
