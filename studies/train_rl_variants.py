@@ -84,8 +84,7 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
 _CURRICULUM = [{"env_kwargs": {"perturbation": 0.2}, "until": 50_000}, {"level": "moderate"}]
 FOLLOW_UP_VARIANTS: dict[str, Variant] = {v.name: v for v in (
     Variant("sac_curriculum", "sac",
-            ("--randomization", "null", "--hp",
-             "curriculum=[{env_kwargs: {perturbation: 0.2}, until: 50000}, {level: moderate}]"),
+            ("--randomization", "null", "--hp", f"curriculum={json.dumps(_CURRICULUM)}"),  # JSON is YAML
             dict(_NOMINAL), 300_000, "sac-curriculum",
             "SAC on a two-stage curriculum: +/-20 % coefficient randomisation for the first 50k steps, then the "
             "moderate level's distribution (evaluated on moderate throughout)", {"curriculum": _CURRICULUM}),
