@@ -154,3 +154,25 @@ def test_batch_integrator_works_on_contiguous_rows(monkeypatch):
     dynamics.integrate_components(ops, state, tau, params, 0.2, d, None, flow=flow, time=t)
     dynamics.integrate_components(ops, state, tau, params, 0.2, d, (0.2, -0.1, 0.0))
     assert not strided
+
+
+@pytest.mark.parametrize("water", ["still", "current", "step flow"])
+def test_batch_integrator_rows_equal_each_vehicle_bit_for_bit(water):
+    """Without transcendental flow terms every row of the compacting batch integrator is the float path's step
+    exactly - also the stiff rows that take their first sub-steps on arrays and finish in the float tail (their
+    sub-step length is carried over, never recomputed as ``(h n) / n``, which is not always ``h``)."""
+    state, tau, params, d, _, _, t = _batch(seed=3)
+    counts = dynamics.substeps_array(dynamics.stiffness_bound(ArrayOps(N), state, params, None), 0.2)
+    # some rows leave the arrays part-way: more than the float tail still stepping after the first sub-step
+    assert np.sum(counts > 1) > dynamics._SCALAR_TAIL and counts.max() > 2
+    rng = np.random.default_rng(7)
+    flow = StepFlow(tuple(rng.normal(size=(6, N)) * 0.2), tuple(rng.normal(size=(6, N)) * 0.2), t, 0.2)
+    current = (0.3, -0.2, 0.05) if water == "current" else None
+    kwargs = {"flow": flow, "time": t} if water == "step flow" else {}
+    out = dynamics.integrate_components(ArrayOps(N), state, tau, params, 0.2, d, current, **kwargs)
+    for j in range(N):
+        kj = {"flow": flow.with_values(_row(flow.values, j)), "time": float(t[j])} if kwargs else {}
+        single = dynamics.integrate_components(FLOAT_OPS, _row(state, j), _row(tau, j),
+                                               dynamics.ModelParameters(*_row(params, j)), 0.2, float(d[j]), current,
+                                               **kj)
+        assert [c[j] for c in out] == list(single), j

@@ -179,7 +179,7 @@ def derivative_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: Model
 
 def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
                    current: Any, absf: Callable[[Any], Any], substeps: int = 1, time: Any = 0.0,
-                   carry: list[Any] | None = None) -> tuple[Any, ...]:
+                   carry: list[Any] | None = None, h: Any = None) -> tuple[Any, ...]:
     """Fixed-step RK4 on component sequences, ``substeps`` steps of ``dt / substeps``.
 
     Generic over the backend (only arithmetic on components). Inputs are held constant over the step.
@@ -191,9 +191,11 @@ def rk4_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParamet
     (its middle, shared by k2 and k3, and its end, which the next sub-step's k1 takes over; sub-step times accumulate,
     ``t + h + h ...``) and its acceleration enters as in :func:`_flow_derivative`. ``carry``: a one-item list with the
     flow at ``time`` from the caller's previous sub-step (or None); it is left holding the flow at the step's end.
+    ``h``: the sub-step length if the caller has it (a step finished after some of its sub-steps were taken
+    elsewhere: ``dt / substeps`` need not give back the same float).
     """
     f = _equations_of_motion
-    h = dt / substeps
+    h = dt / substeps if h is None else h
     half = 0.5 * h
     sixth = h / 6.0
     x, y, z, psi, u, v, w, r = s
@@ -256,23 +258,25 @@ def _flow_derivative(ops: Any, time: Any, x: Any, y: Any, z: Any, psi: Any, u: A
 
 
 def rk4_flow_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelParameters, dt: Any, d: Any,
-                        flow: Any, time: Any, absf: Callable[[Any], Any], substeps: int = 1) -> tuple[Any, ...]:
+                        flow: Any, time: Any, absf: Callable[[Any], Any], substeps: int = 1, *, h: Any = None,
+                        first: int = 0) -> tuple[Any, ...]:
     """RK4 as :func:`rk4_components` in a flow that varies in time and space.
 
     ``flow.flow(ops, t, x, y, z, xdot, ydot, zdot) -> (v_n, v_e, v_d, a_n, a_e, a_d)`` gives the water velocity and
     its acceleration along the vehicle's path (NED, m/s and m/s^2) at time ``t`` and position ``(x, y, z)`` for a
     vehicle moving at ``(xdot, ydot, zdot)``; ``time`` is the time at the start of the step. Stage positions and
     times are formed here, since the flow depends on them. A flow uniform in space (one with ``at``) goes to
-    :func:`rk4_components`, which needs neither.
+    :func:`rk4_components`, which needs neither. ``h`` and ``first``: the sub-step length and the index of the first
+    sub-step, for a step taken in parts (sub-step ``i`` starts at ``time + i h``, as in one piece).
     """
     if hasattr(flow, "at"):
-        return rk4_components(ops, s, t, p, dt, d, flow, absf, substeps, time)
+        return rk4_components(ops, s, t, p, dt, d, flow, absf, substeps, time, h=h)
     f = _flow_derivative
-    h = dt / substeps
+    h = dt / substeps if h is None else h
     half = 0.5 * h
     sixth = h / 6.0
     state = tuple(s)
-    for i in range(substeps):
+    for i in range(first, first + substeps):
         t0 = time + i * h
         k1 = f(ops, t0, *state, t, p, d, flow, absf)
         k2 = f(ops, t0 + half, *(a + half * b for a, b in zip(state, k1)), t, p, d, flow, absf)
@@ -509,8 +513,9 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
                 h_j = float(h[j])
                 t_j, p_j, d_j, time_j, w_j = unpack(values, True)
                 args = (FLOAT_OPS, s_j, t_j, p_j, h_j * remaining, d_j, w_j)
-                comps = (rk4_components(*args, abs, remaining, time_j if clocks is None else clocks[j]) if uniform
-                         else rk4_flow_components(*args, time_j + done_steps * h_j, abs, remaining))
+                # h_j itself, not (h_j remaining) / remaining: the row's arithmetic stays a single vehicle's
+                comps = (rk4_components(*args, abs, remaining, time_j if clocks is None else clocks[j], h=h_j)
+                         if uniform else rk4_flow_components(*args, time_j, abs, remaining, h=h_j, first=done_steps))
                 for arr, comp in zip(out, comps):
                     arr[row] = comp
             break
@@ -519,7 +524,8 @@ def _rk4_rows_compacting(ops: Any, state: Sequence[Any], tau: Sequence[Any], p: 
             if flow is not None:
                 clock = clock + h
         else:
-            st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, w_in, time_in + done_steps * h, ops.abs, 1))
+            st = list(rk4_flow_components(ops, st, t_in, p_in, h, d_in, w_in, time_in, ops.abs, 1, h=h,
+                                          first=done_steps))
         done_steps += 1
     return tuple(out)
 
