@@ -24,6 +24,7 @@ Ctrl-C or SIGTERM during training stops at the next environment step and saves t
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import inspect
 import json
@@ -37,7 +38,7 @@ import sys
 import threading
 import time
 import zipfile
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -300,6 +301,25 @@ def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict
         policy_kwargs["optimizer_kwargs"] = {"fused": True, **eps}
     return kwargs
 
+
+
+@contextlib.contextmanager
+def without_distribution_checks() -> Iterator[None]:
+    """torch.distributions' argument checks off while training (restored after).
+
+    Their default is ``__debug__``: every Normal that SB3 builds - each rollout step and each minibatch - checks
+    that its mean and scale are finite and the scale positive, ~5 % of PPO's training time on the small MLPs here
+    (``benchmarks/ppo_throughput.py``). The checks change no number (a test trains the same weights with and without
+    them); a policy that outputs NaN still stops at once, since the environments reject non-finite actions.
+    """
+    from torch.distributions import Distribution
+
+    previous = Distribution._validate_args  # no public getter
+    Distribution.set_default_validate_args(False)
+    try:
+        yield
+    finally:
+        Distribution.set_default_validate_args(previous)
 
 
 # -- environments ------------------------------------------------------------------------------------------
@@ -1000,7 +1020,7 @@ def _train_in(folder: Path, plan: _Plan, venv: Any, eval_env: Any, model: Any, s
     callbacks = CallbackList([eval_cb, checkpoint_cb, stop_cls(stop)])
     learn_start = time.time()
     try:
-        with stop:
+        with stop, without_distribution_checks():
             for i in range(stage, len(stages)):
                 if i > stage:  # next curriculum stage: a new env, the normaliser statistics carried over
                     steps = int(model.num_timesteps)

@@ -5,8 +5,9 @@
 
 Each trial trains both configs with the same seed and budget, alternately (A B, then B A, ...) so that a change
 in machine load hits both: ``today`` is the config before issue 12 (16 native-vector envs, n_steps 256,
-batch 512, 10 epochs, SB3's per-tensor Adam) and ``candidate`` the shipped ``agents/configs/ppo.yaml`` Waypoint entry
-(with the fused Adam ``agents.training.algorithm_kwargs`` asks for) with the ``--candidate`` overrides. Throughput
+batch 512, 10 epochs, SB3's per-tensor Adam, torch.distributions' argument checks on) and ``candidate`` the
+shipped ``agents/configs/ppo.yaml`` Waypoint entry (with the fused Adam ``agents.training.algorithm_kwargs`` asks
+for, and the checks off as train.py has them) with the ``--candidate`` overrides. Throughput
 is environment steps per second of ``model.learn`` (collection and updates; no periodic evaluation); sample
 efficiency is the success rate of the final policy on the same fixed evaluation seeds, scored by
 ``agents.evaluate.run_episodes``. Prints per-trial rows, then medians, the steps/s ratio and the success rates.
@@ -29,21 +30,27 @@ TODAY = {"n_envs": 16, "n_steps": 256, "batch_size": 512, "n_epochs": 10}
 GOAL = 10_000
 
 
-def train_once(config: dict, seed: int, timesteps: int, episodes: int) -> dict:
-    """Train one config for ``timesteps`` (rounded up to whole rollouts), time it, score the final policy."""
+def train_once(config: dict, seed: int, timesteps: int, episodes: int, checks: bool = False) -> dict:
+    """Train one config for ``timesteps`` (rounded up to whole rollouts), time it, score the final policy.
+
+    ``checks``: keep torch.distributions' argument checks on (as before issue 12); train.py turns them off.
+    """
+    import contextlib
+
     from stable_baselines3 import PPO
 
     import auv_env
     from agents.evaluate import run_episodes
     from agents.runs import NormalizedPolicy
-    from agents.training import EVAL_SEED, algorithm_kwargs, make_training_env, wrap_env
+    from agents.training import EVAL_SEED, algorithm_kwargs, make_training_env, without_distribution_checks, wrap_env
 
     venv = wrap_env(make_training_env("ppo", ENV_ID, config["n_envs"], seed, config["env_kwargs"]), "ppo", config,
                     True)
     model = PPO(env=venv, seed=seed, device="cpu", **algorithm_kwargs("ppo", config, venv.action_space.shape[0]))
-    start = time.perf_counter()
-    model.learn(total_timesteps=timesteps, progress_bar=False)
-    seconds = time.perf_counter() - start
+    with contextlib.nullcontext() if checks else without_distribution_checks():
+        start = time.perf_counter()
+        model.learn(total_timesteps=timesteps, progress_bar=False)
+        seconds = time.perf_counter() - start
     normalizer = copy.deepcopy(model.get_vec_normalize_env())
     if normalizer is not None:
         normalizer.training, normalizer.norm_reward = False, False
@@ -90,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     for trial in range(args.trials):
         order = list(configs) if trial % 2 == 0 else list(configs)[::-1]
         for name in order:
-            r = train_once(configs[name], trial, args.timesteps, args.eval_episodes)
+            r = train_once(configs[name], trial, args.timesteps, args.eval_episodes, checks=name == "today")
             results[name].append(r)
             print(f"| {trial} | {name} | {r['steps']} | {r['seconds']:.1f} | {r['fps']:,.0f} | {r['success']:.0%} |",
                   flush=True)

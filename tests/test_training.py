@@ -1,3 +1,4 @@
+import contextlib
 import json
 from pathlib import Path
 
@@ -354,3 +355,36 @@ def test_adam_is_fused_and_otherwise_sb3s_own(algo):
             assert group[key] == ref[key], key
     own = algorithm_kwargs(algo, {**config, "policy_kwargs": {"optimizer_kwargs": {"eps": 1e-3}}}, 3)
     assert own["policy_kwargs"]["optimizer_kwargs"] == {"eps": 1e-3}
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_training_without_distribution_checks_learns_the_same_weights(algo):
+    """train() runs learn with torch.distributions' argument checks off: the same weights bit for bit (the checks
+    only validate), and the process-wide default comes back afterwards, also when learn raises."""
+    import torch
+    from torch.distributions import Distribution, Normal
+
+    from agents.runs import algorithm_class
+    from agents.training import algorithm_kwargs, make_training_env, without_distribution_checks, wrap_env
+
+    env_id = "auv_env/Waypoint-v1"
+    config = load_config(algo, env_id, overrides=TINY if algo == "ppo" else TINY_OFF)
+
+    def weights(checks: bool) -> torch.Tensor:
+        venv = wrap_env(make_training_env(algo, env_id, config["n_envs"], 3, config["env_kwargs"]), algo, config,
+                        True)
+        model = algorithm_class(algo)(env=venv, seed=3, device="cpu",
+                                      **algorithm_kwargs(algo, config, venv.action_space.shape[0]))
+        with contextlib.nullcontext() if checks else without_distribution_checks():
+            model.learn(64 if algo == "ppo" else 48)
+        return torch.cat([p.detach().flatten() for p in model.policy.parameters()])
+
+    assert Distribution._validate_args
+    assert torch.equal(weights(True), weights(False))
+    assert Distribution._validate_args
+    with pytest.raises(RuntimeError), without_distribution_checks():
+        Normal(torch.tensor(0.0), torch.tensor(-1.0))  # a negative scale passes unchecked inside
+        raise RuntimeError
+    assert Distribution._validate_args
+    with pytest.raises(ValueError):
+        Normal(torch.tensor(0.0), torch.tensor(-1.0))
