@@ -20,7 +20,7 @@ default:
   eval_freq: 20000
   eval_episodes: 20
   env_kwargs: {perturbation: 0.2}
-# Waypoint: 64 native-vector envs x 64 steps (same 4096-step rollout, batch and epochs): ~2x the steps/s of
+# Waypoint: 64 native-vector envs x 64 steps (same 4096-step rollout, batch and epochs): ~1.6x the steps/s of
 # 16 x 256, equal success at 98k steps (benchmarks/ppo_throughput.py; 95 % vs 100 % at 49k, 2 seeds).
 auv_env/Waypoint-v1:
   n_envs: 64
