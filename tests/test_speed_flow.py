@@ -156,22 +156,51 @@ def test_batch_integrator_works_on_contiguous_rows(monkeypatch):
     assert not strided
 
 
-@pytest.mark.parametrize("water", ["still", "current", "step flow"])
-def test_batch_integrator_rows_equal_each_vehicle_bit_for_bit(water):
+class _ShearFlow:
+    """A flow that varies in time and depth with arithmetic only (no exp, unlike the waves): numpy and floats agree
+    bit for bit, so the non-uniform path of the batch integrator can be checked exactly."""
+
+    def __init__(self, values):
+        self.values = tuple(values)
+
+    def with_values(self, values):
+        return _ShearFlow(values)
+
+    def flow(self, ops, t, x, y, z, xdot=None, ydot=None, zdot=None):
+        base, shear = self.values
+        rate = 0.0 if zdot is None else shear * zdot  # along the path: d/dt + zdot d/dz
+        return (base + shear * z + 0.01 * t, 0.5 * base - shear * z, 0.0, 0.01 + rate, -rate, 0.0)
+
+
+@pytest.mark.parametrize("water", ["still", "current", "step flow", "shear flow"])
+def test_batch_integrator_rows_equal_each_vehicle_bit_for_bit(water, monkeypatch):
     """Without transcendental flow terms every row of the compacting batch integrator is the float path's step
     exactly - also the stiff rows that take their first sub-steps on arrays and finish in the float tail (their
-    sub-step length is carried over, never recomputed as ``(h n) / n``, which is not always ``h``)."""
+    sub-step length and sub-step times are carried over, never recomputed as ``(h n) / n`` or ``(t + k h) + i h``,
+    which are not always the same floats)."""
     state, tau, params, d, _, _, t = _batch(seed=3)
-    counts = dynamics.substeps_array(dynamics.stiffness_bound(ArrayOps(N), state, params, None), 0.2)
-    # some rows leave the arrays part-way: more than the float tail still stepping after the first sub-step
-    assert np.sum(counts > 1) > dynamics._SCALAR_TAIL and counts.max() > 2
     rng = np.random.default_rng(7)
-    flow = StepFlow(tuple(rng.normal(size=(6, N)) * 0.2), tuple(rng.normal(size=(6, N)) * 0.2), t, 0.2)
-    current = (0.3, -0.2, 0.05) if water == "current" else None
-    kwargs = {"flow": flow, "time": t} if water == "step flow" else {}
+    flows = {"step flow": StepFlow(tuple(rng.normal(size=(6, N)) * 0.2), tuple(rng.normal(size=(6, N)) * 0.2), t, 0.2),
+             "shear flow": _ShearFlow((rng.normal(size=N) * 0.3, rng.normal(size=N) * 0.05))}
+    current = (0.5, 0.5, 0.0) if water == "current" else None
+    kwargs = {"flow": flows[water], "time": t} if water in flows else {}
+    # the float tail must be reached part-way with a sub-step length that (h n) / n would not give back
+    recomputed = []
+    for name, at in (("rk4_components", 8), ("rk4_flow_components", 9)):
+        original = getattr(dynamics, name)
+
+        def spy(*args, _original=original, _at=at, **kw):
+            h = kw.get("h")
+            if isinstance(h, float) and args[4] / args[_at] != h:
+                recomputed.append(h)
+            return _original(*args, **kw)
+
+        monkeypatch.setattr(dynamics, name, spy)
     out = dynamics.integrate_components(ArrayOps(N), state, tau, params, 0.2, d, current, **kwargs)
+    monkeypatch.undo()
+    assert recomputed
     for j in range(N):
-        kj = {"flow": flow.with_values(_row(flow.values, j)), "time": float(t[j])} if kwargs else {}
+        kj = {"flow": kwargs["flow"].with_values(_row(kwargs["flow"].values, j)), "time": float(t[j])} if kwargs else {}
         single = dynamics.integrate_components(FLOAT_OPS, _row(state, j), _row(tau, j),
                                                dynamics.ModelParameters(*_row(params, j)), 0.2, float(d[j]), current,
                                                **kj)

@@ -388,3 +388,20 @@ def test_training_without_distribution_checks_learns_the_same_weights(algo):
     assert Distribution._validate_args
     with pytest.raises(ValueError):
         Normal(torch.tensor(0.0), torch.tensor(-1.0))
+
+
+def test_train_runs_learn_without_distribution_checks(tmp_path, monkeypatch):
+    """train() itself turns the checks off for learn (and back on for its final comparison)."""
+    from stable_baselines3 import PPO
+    from torch.distributions import Distribution
+
+    seen = []
+    original = PPO.learn
+
+    def learn(self, *args, **kwargs):
+        seen.append(Distribution._validate_args)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(PPO, "learn", learn)
+    _train(tmp_path, "ppo", "auv_env/Waypoint-v1", 64)
+    assert seen == [False] and Distribution._validate_args

@@ -270,6 +270,8 @@ def rk4_flow_components(ops: Any, s: Sequence[Any], t: Sequence[Any], p: ModelPa
     sub-step, for a step taken in parts (sub-step ``i`` starts at ``time + i h``, as in one piece).
     """
     if hasattr(flow, "at"):
+        if first:  # rk4_components accumulates sub-step times from ``time``: pass the part's own start time instead
+            raise ValueError("a flow with 'at' takes the part's start time, not a first sub-step index")
         return rk4_components(ops, s, t, p, dt, d, flow, absf, substeps, time, h=h)
     f = _flow_derivative
     h = dt / substeps if h is None else h
