@@ -310,7 +310,8 @@ def without_distribution_checks() -> Iterator[None]:
     Their default is ``__debug__``: every Normal that SB3 builds - each rollout step and each minibatch - checks
     that its mean and scale are finite and the scale positive, ~5 % of PPO's training time on the small MLPs here
     (``benchmarks/ppo_throughput.py``). The checks change no number (a test trains the same weights with and without
-    them); a policy that outputs NaN still stops at once, since the environments reject non-finite actions.
+    them); a policy whose outputs turn NaN still stops, at the next rollout step, since the environments reject
+    non-finite actions. The RL Zoo's own training (``rl_zoo3.train``) keeps torch's default.
     """
     from torch.distributions import Distribution
 

@@ -20,8 +20,9 @@ default:
   eval_freq: 20000
   eval_episodes: 20
   env_kwargs: {perturbation: 0.2}
-# Waypoint: 64 native-vector envs x 64 steps (same 4096-step rollout, batch and epochs): ~1.6x the steps/s of
-# 16 x 256, equal success at 98k steps (benchmarks/ppo_throughput.py; 95 % vs 100 % at 49k, 2 seeds).
+# Waypoint: 64 native-vector envs x 64 steps (same 4096-step rollout, batch and epochs): 1.62x the steps/s of
+# 16 x 256 when it was introduced, equal success at 98k steps (benchmarks/ppo_throughput.py; 95 % vs 100 % at 49k,
+# 2 seeds). With the fused Adam and train()'s unchecked distributions the shipped config runs 1.57-1.64x `today`.
 auv_env/Waypoint-v1:
   n_envs: 64
   n_steps: 64
