@@ -302,7 +302,6 @@ def algorithm_kwargs(algo: str, config: dict[str, Any], action_dim: int) -> dict
     return kwargs
 
 
-
 @contextlib.contextmanager
 def without_distribution_checks() -> Iterator[None]:
     """torch.distributions' argument checks off while training (restored after).
