@@ -359,8 +359,8 @@ def test_adam_is_fused_and_otherwise_sb3s_own(algo):
 
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_training_without_distribution_checks_learns_the_same_weights(algo):
-    """train() runs learn with torch.distributions' argument checks off: the same weights bit for bit (the checks
-    only validate), and the process-wide default comes back afterwards, also when learn raises."""
+    """Learning inside without_distribution_checks gives the same weights bit for bit (the checks only validate),
+    and the process-wide default comes back afterwards, also when the body raises."""
     import torch
     from torch.distributions import Distribution, Normal
 
